@@ -1,0 +1,1 @@
+# coupling: homogenization operator and REV material point (issue 3, FE2 issue).

@@ -1,0 +1,1 @@
+# macro: deal.II Cosserat FE model (issue 4).

@@ -1,0 +1,9 @@
+# micro: the 2D polygon DEM. Depends on Eigen (all of it) and CGAL (packing.cc only).
+add_library(cosmic_micro
+  src/polygon.cc
+  src/overlap.cc
+)
+add_library(cosmic::micro ALIAS cosmic_micro)
+target_include_directories(cosmic_micro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cosmic_micro PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE CGAL::CGAL cosmic::warnings)
+target_compile_options(cosmic_micro PRIVATE -O3)

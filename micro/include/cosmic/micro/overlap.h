@@ -1,0 +1,39 @@
+#pragma once
+/// @file overlap.h
+/// Overlap of two convex polygons, and of a convex polygon with a wall half-plane: the kernel of
+/// the area-overlap contact law (method.md section 2).
+
+#include <cosmic/micro/polygon.h>
+
+namespace cosmic::micro {
+
+/// Geometry of an overlap region.
+struct Overlap {
+  double area = 0.0;       ///< area A of the overlap polygon [m^2]
+  Vec2 centroid{0, 0};     ///< its centroid x_c: the contact point
+  Vec2 chord_a{0, 0};      ///< first boundary crossing point
+  Vec2 chord_b{0, 0};      ///< second boundary crossing point
+  Vec2 normal{0, 0};       ///< unit normal, perpendicular to the chord, pointing from P to Q
+  double chord_length = 0; ///< |chord_b - chord_a| (dA/d(indentation) for a flat contact)
+  int crossings = 0;       ///< number of boundary crossings found (2 in the regular case)
+};
+
+/// Overlap of convex polygons p and q (both counter-clockwise).
+///
+/// Returns false (and leaves `out` undefined) when they do not overlap with positive area.
+/// `reference_direction` (typically centroid(q) - centroid(p)) orients the normal, and gives it
+/// in the degenerate cases: no crossing (one polygon inside the other) uses it as the normal.
+/// With more than two crossings the two farthest apart define the chord.
+/// Exact up to round-off: clipping p by the edge lines of q that actually cut it.
+bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_direction, Overlap& out);
+
+/// Overlap of convex polygon p with the solid half-plane {x : (x - point) . inward_normal < 0},
+/// the wall whose free side is where inward_normal points. The normal of the result is
+/// -inward_normal (from the grain into the wall), the chord lies on the wall line.
+bool halfplane_overlap(PolygonView p, const Vec2& point, const Vec2& inward_normal, Overlap& out);
+
+/// The overlap polygon itself (vertices counter-clockwise) written to `out_vertices`, which must
+/// hold p.n + q.n entries; returns the vertex count (0 if none). For tests and output.
+int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices);
+
+} // namespace cosmic::micro

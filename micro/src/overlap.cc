@@ -1,0 +1,190 @@
+#include <cosmic/micro/overlap.h>
+
+#include <cmath>
+
+namespace cosmic::micro {
+
+namespace {
+
+/// One vertex of the polygon being clipped. `edge` labels the edge that starts at it:
+/// >= 0 an edge of the first polygon (its index), < 0 a clip line. `crossing` marks the points
+/// where the two boundaries cross.
+struct ClipVertex {
+  Vec2 x;
+  int edge;
+  bool crossing;
+};
+
+constexpr int max_clip_vertices = 2 * max_polygon_vertices + 4;
+
+/// Clips `in` (n vertices, signed distances s to the line, inside is s <= 0) into `out`.
+int clip(const ClipVertex* in, const double* s, int n, int line_label, ClipVertex* out) {
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1 == n) ? 0 : i + 1;
+    const bool in_i = s[i] <= 0.0, in_j = s[j] <= 0.0;
+    if (in_i)
+      out[k++] = in[i];
+    if (in_i != in_j) {
+      const double t = s[i] / (s[i] - s[j]);
+      const Vec2 x = in[i].x + t * (in[j].x - in[i].x);
+      const bool crossing = in[i].edge >= 0; // an edge of p cut by a line of q
+      out[k++] = {x, in_i ? line_label : in[i].edge, crossing};
+    }
+  }
+  return k;
+}
+
+/// Clips p by the edge lines of q that cut it. Returns the vertex count of p ∩ q (0 if empty).
+/// `result` points to one of the two buffers afterwards.
+int clip_polygons(PolygonView p, PolygonView q, ClipVertex* buf_a, ClipVertex* buf_b,
+                  ClipVertex*& result) {
+  double s[max_clip_vertices];
+  int cutting[max_polygon_vertices];
+  int n_cutting = 0;
+  // Separating-axis pass over q's edges: rejects most non-touching pairs with dot products only,
+  // and finds the few edge lines that actually cut p (small overlaps: usually one or two).
+  for (int k = 0; k < q.n; ++k) {
+    const Vec2& a = q.v[k];
+    const Vec2 e = q.v[k + 1 == q.n ? 0 : k + 1] - a;
+    const Vec2 outward(e.y(), -e.x());
+    bool any_in = false, any_out = false;
+    for (int i = 0; i < p.n; ++i) {
+      const double d = (p.v[i] - a).dot(outward);
+      any_in |= d <= 0.0;
+      any_out |= d > 0.0;
+    }
+    if (!any_in)
+      return 0; // p entirely outside this edge: separated
+    if (any_out)
+      cutting[n_cutting++] = k;
+  }
+  for (int i = 0; i < p.n; ++i)
+    buf_a[i] = {p.v[i], i, false};
+  int n = p.n;
+  ClipVertex* cur = buf_a;
+  ClipVertex* nxt = buf_b;
+  for (int c = 0; c < n_cutting && n > 0; ++c) {
+    const int k = cutting[c];
+    const Vec2& a = q.v[k];
+    const Vec2 e = q.v[k + 1 == q.n ? 0 : k + 1] - a;
+    const Vec2 outward(e.y(), -e.x());
+    for (int i = 0; i < n; ++i)
+      s[i] = (cur[i].x - a).dot(outward);
+    n = clip(cur, s, n, -(k + 1), nxt);
+    std::swap(cur, nxt);
+  }
+  result = cur;
+  return n;
+}
+
+/// Area and centroid of the clipped polygon, about its first vertex for precision.
+void area_centroid(const ClipVertex* v, int n, double& area, Vec2& c) {
+  const Vec2 o = v[0].x;
+  double a2 = 0.0;
+  Vec2 s(0, 0);
+  for (int i = 1; i + 1 < n; ++i) {
+    const Vec2 a = v[i].x - o, b = v[i + 1].x - o;
+    const double w = cross(a, b);
+    a2 += w;
+    s += w * (a + b);
+  }
+  area = 0.5 * a2;
+  c = a2 > 0.0 ? Vec2(o + s / (3.0 * a2)) : o;
+}
+
+/// Chord from the crossing points, normal perpendicular to it, oriented along `reference`.
+void chord_and_normal(const ClipVertex* v, int n, const Vec2& reference, Overlap& out) {
+  int idx[max_clip_vertices];
+  int nc = 0;
+  for (int i = 0; i < n; ++i)
+    if (v[i].crossing)
+      idx[nc++] = i;
+  out.crossings = nc;
+  if (nc < 2) {
+    // One polygon inside the other (or touching at a vertex): no chord, use the reference.
+    out.chord_a = out.chord_b = out.centroid;
+    out.chord_length = 0.0;
+    out.normal = reference.normalized();
+    return;
+  }
+  int ia = idx[0], ib = idx[1];
+  if (nc > 2) {
+    double best = -1.0;
+    for (int a = 0; a < nc; ++a)
+      for (int b = a + 1; b < nc; ++b) {
+        const double d = (v[idx[a]].x - v[idx[b]].x).squaredNorm();
+        if (d > best) {
+          best = d;
+          ia = idx[a];
+          ib = idx[b];
+        }
+      }
+  }
+  out.chord_a = v[ia].x;
+  out.chord_b = v[ib].x;
+  const Vec2 chord = out.chord_b - out.chord_a;
+  out.chord_length = chord.norm();
+  if (out.chord_length == 0.0) {
+    out.normal = reference.normalized();
+    return;
+  }
+  Vec2 nrm = perp(chord) / out.chord_length;
+  if (nrm.dot(reference) < 0.0)
+    nrm = -nrm;
+  out.normal = nrm;
+}
+
+} // namespace
+
+bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_direction, Overlap& out) {
+  ClipVertex buf_a[max_clip_vertices], buf_b[max_clip_vertices];
+  ClipVertex* v = nullptr;
+  const int n = clip_polygons(p, q, buf_a, buf_b, v);
+  if (n < 3)
+    return false;
+  area_centroid(v, n, out.area, out.centroid);
+  if (!(out.area > 0.0))
+    return false;
+  chord_and_normal(v, n, reference_direction, out);
+  return true;
+}
+
+int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices) {
+  ClipVertex buf_a[max_clip_vertices], buf_b[max_clip_vertices];
+  ClipVertex* v = nullptr;
+  const int n = clip_polygons(p, q, buf_a, buf_b, v);
+  if (n < 3)
+    return 0;
+  for (int i = 0; i < n; ++i)
+    out_vertices[i] = v[i].x;
+  return n;
+}
+
+bool halfplane_overlap(PolygonView p, const Vec2& point, const Vec2& inward_normal, Overlap& out) {
+  // The solid is s < 0 with s = (x - point) . inward_normal; clip p to it.
+  ClipVertex in[max_polygon_vertices], res[max_clip_vertices];
+  double s[max_polygon_vertices];
+  bool any_in = false;
+  for (int i = 0; i < p.n; ++i) {
+    in[i] = {p.v[i], i, false};
+    s[i] = (p.v[i] - point).dot(inward_normal);
+    any_in |= s[i] < 0.0;
+  }
+  if (!any_in)
+    return false;
+  const int n = clip(in, s, p.n, -1, res);
+  if (n < 3)
+    return false;
+  area_centroid(res, n, out.area, out.centroid);
+  if (!(out.area > 0.0))
+    return false;
+  const Vec2 wall_out = -inward_normal;
+  chord_and_normal(res, n, wall_out, out);
+  // The chord lies on the wall line, so its normal is the wall normal up to round-off; use the
+  // exact one.
+  out.normal = wall_out.normalized();
+  return true;
+}
+
+} // namespace cosmic::micro
