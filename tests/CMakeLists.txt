@@ -7,3 +7,7 @@ add_executable(test_micro
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
+
+if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
+  add_subdirectory(macro)
+endif()
