@@ -2,6 +2,11 @@
 add_library(cosmic_micro
   src/polygon.cc
   src/overlap.cc
+  src/integrator.cc
+  src/walls.cc
+  src/neighbor_list.cc
+  src/sample.cc
+  src/sample_io.cc
 )
 add_library(cosmic::micro ALIAS cosmic_micro)
 target_include_directories(cosmic_micro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
