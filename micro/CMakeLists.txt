@@ -7,6 +7,8 @@ add_library(cosmic_micro
   src/neighbor_list.cc
   src/sample.cc
   src/sample_io.cc
+  src/packing.cc
+  src/biaxial.cc
 )
 add_library(cosmic::micro ALIAS cosmic_micro)
 target_include_directories(cosmic_micro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

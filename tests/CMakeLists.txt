@@ -7,6 +7,8 @@ add_executable(test_micro
   micro/test_integrator.cc
   micro/test_contact.cc
   micro/test_sample.cc
+  micro/test_packing.cc
+  micro/test_overlap.cc
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
