@@ -7,6 +7,7 @@ add_executable(test_micro
   micro/test_integrator.cc
   micro/test_contact.cc
   micro/test_sample.cc
+  micro/test_overlap_paths.cc
   micro/test_packing.cc
   micro/test_overlap.cc
 )

@@ -120,7 +120,8 @@ void BiaxialTest::advance() {
     return;
   sample_.step();
   if (stage_ == Stage::consolidation) {
-    if (consolidated())
+    // The criteria cost a pass over all contacts: check them every 50 steps.
+    if ((sample_.step_count() - stage_start_step_) % 50 == 0 && consolidated())
       start_compression();
     else if (sample_.step_count() - stage_start_step_ >= params_.consolidation_max_steps) {
       const Diagnostics d = sample_.diagnostics();
@@ -131,7 +132,8 @@ void BiaxialTest::advance() {
       throw std::runtime_error(os.str());
     }
   } else if (stage_ == Stage::compression) {
-    if (-response().eps22 >= params_.final_strain)
+    const double eps22 = (sample_.walls().height() - H0_) / H0_;
+    if (-eps22 >= params_.final_strain)
       stage_ = Stage::done;
   }
 }

@@ -37,20 +37,26 @@ int clip(const ClipVertex* in, const double* s, int n, int line_label, ClipVerte
 
 /// Clips p by the edge lines of q that cut it. Returns the vertex count of p ∩ q (0 if empty).
 /// `result` points to one of the two buffers afterwards.
-int clip_polygons(PolygonView p, PolygonView q, ClipVertex* buf_a, ClipVertex* buf_b,
+int clip_polygons(const ConvexShape& p, const ConvexShape& q, ClipVertex* buf_a, ClipVertex* buf_b,
                   ClipVertex*& result) {
   double s[max_clip_vertices];
   int cutting[max_polygon_vertices];
   int n_cutting = 0;
-  // Separating-axis pass over q's edges: rejects most non-touching pairs with dot products only,
-  // and finds the few edge lines that actually cut p (small overlaps: usually one or two).
+  // Separating-axis pass over q's edges. p's bounding circle settles most edges with one dot
+  // product: entirely inside the edge's half-plane (skip it) or entirely outside (separated).
+  // The rest are tested vertex by vertex; the lines that cut p (small overlaps: usually one or
+  // two) are kept for clipping.
   for (int k = 0; k < q.n; ++k) {
     const Vec2& a = q.v[k];
-    const Vec2 e = q.v[k + 1 == q.n ? 0 : k + 1] - a;
-    const Vec2 outward(e.y(), -e.x());
+    const Vec2& nk = q.normal[k];
+    const double dc = (p.centre - a).dot(nk);
+    if (dc <= -p.radius)
+      continue;
+    if (dc > p.radius)
+      return 0;
     bool any_in = false, any_out = false;
     for (int i = 0; i < p.n; ++i) {
-      const double d = (p.v[i] - a).dot(outward);
+      const double d = (p.v[i] - a).dot(nk);
       any_in |= d <= 0.0;
       any_out |= d > 0.0;
     }
@@ -67,15 +73,24 @@ int clip_polygons(PolygonView p, PolygonView q, ClipVertex* buf_a, ClipVertex* b
   for (int c = 0; c < n_cutting && n > 0; ++c) {
     const int k = cutting[c];
     const Vec2& a = q.v[k];
-    const Vec2 e = q.v[k + 1 == q.n ? 0 : k + 1] - a;
-    const Vec2 outward(e.y(), -e.x());
+    const Vec2& nk = q.normal[k];
     for (int i = 0; i < n; ++i)
-      s[i] = (cur[i].x - a).dot(outward);
+      s[i] = (cur[i].x - a).dot(nk);
     n = clip(cur, s, n, -(k + 1), nxt);
     std::swap(cur, nxt);
   }
   result = cur;
   return n;
+}
+
+/// A ConvexShape for a bare polygon view, with normals computed into `normal`.
+ConvexShape shape_of(PolygonView p, Vec2* normal) {
+  edge_normals(p, normal);
+  Vec2 c(0, 0);
+  for (int i = 0; i < p.n; ++i)
+    c += p.v[i];
+  c /= p.n;
+  return {p.v, normal, p.n, c, circumradius(p, c) * (1.0 + 1e-12)};
 }
 
 /// Area and centroid of the clipped polygon, about its first vertex for precision.
@@ -137,7 +152,20 @@ void chord_and_normal(const ClipVertex* v, int n, const Vec2& reference, Overlap
 
 } // namespace
 
+void edge_normals(PolygonView p, Vec2* normal) {
+  for (int k = 0; k < p.n; ++k) {
+    const Vec2 e = p.v[k + 1 == p.n ? 0 : k + 1] - p.v[k];
+    normal[k] = Vec2(e.y(), -e.x()) / e.norm();
+  }
+}
+
 bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_direction, Overlap& out) {
+  Vec2 np[max_polygon_vertices], nq[max_polygon_vertices];
+  return convex_overlap(shape_of(p, np), shape_of(q, nq), reference_direction, out);
+}
+
+bool convex_overlap(const ConvexShape& p, const ConvexShape& q, const Vec2& reference_direction,
+                    Overlap& out) {
   ClipVertex buf_a[max_clip_vertices], buf_b[max_clip_vertices];
   ClipVertex* v = nullptr;
   const int n = clip_polygons(p, q, buf_a, buf_b, v);
@@ -153,7 +181,8 @@ bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_directio
 int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices) {
   ClipVertex buf_a[max_clip_vertices], buf_b[max_clip_vertices];
   ClipVertex* v = nullptr;
-  const int n = clip_polygons(p, q, buf_a, buf_b, v);
+  Vec2 np[max_polygon_vertices], nq[max_polygon_vertices];
+  const int n = clip_polygons(shape_of(p, np), shape_of(q, nq), buf_a, buf_b, v);
   if (n < 3)
     return 0;
   for (int i = 0; i < n; ++i)

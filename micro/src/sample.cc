@@ -23,11 +23,13 @@ int Sample::add_grain(const std::vector<Vec2>& world_vertices, double density) {
   for (const Vec2& v : world_vertices)
     body_.push_back(v - c);
   offset_.push_back(static_cast<std::int32_t>(body_.size()));
+  body_normal_.resize(body_.size());
+  edge_normals({body_.data() + offset_[g], p.n}, body_normal_.data() + offset_[g]);
   mass_.push_back(density * a);
   inertia_.push_back(density * polar_moment_about_centroid(p));
   area_.push_back(a);
   radius_.push_back(std::sqrt(a / M_PI));
-  bounding_radius_.push_back(circumradius(p, c));
+  bounding_radius_.push_back(circumradius(p, c) * (1.0 + 1e-12)); // round-off margin
   for (auto& r : dofs_.r)
     r.resize(3 * (g + 1), 0.0);
   dofs_.r[0][3 * g] = c.x();
@@ -74,6 +76,7 @@ void Sample::release(int g) {
 void Sample::update_world_vertices() {
   const int n = size();
   world_.resize(body_.size());
+  world_normal_.resize(body_.size());
   centre_.resize(n);
   const int nt = params_.threads;
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
@@ -82,9 +85,18 @@ void Sample::update_world_vertices() {
     const double th = dofs_.r[0][3 * g + 2];
     const double c = std::cos(th), s = std::sin(th);
     centre_[g] = x;
-    for (int k = offset_[g]; k < offset_[g + 1]; ++k)
+    for (int k = offset_[g]; k < offset_[g + 1]; ++k) {
       world_[k] = x + rotate(body_[k], c, s);
+      world_normal_[k] = rotate(body_normal_[k], c, s);
+    }
   }
+}
+
+void Sample::compute_body_normals() {
+  body_normal_.resize(body_.size());
+  for (int g = 0; g < size(); ++g)
+    edge_normals({body_.data() + offset_[g], offset_[g + 1] - offset_[g]},
+                 body_normal_.data() + offset_[g]);
 }
 
 void Sample::compute_forces(bool update_history) {
@@ -119,7 +131,7 @@ void Sample::compute_forces(bool update_history) {
       const Vec2& xj = centre_[j];
       const double rr = bounding_radius_[i] + bounding_radius_[j];
       touching = (xj - xi).squaredNorm() < rr * rr &&
-                 convex_overlap(world_polygon(i), world_polygon(j), xj - xi, ov);
+                 convex_overlap(shape(i), shape(j), xj - xi, ov);
       if (touching) {
         const Vec2 vi = velocity(i) + angular_velocity(i) * perp(ov.centroid - xi);
         const Vec2 vj = velocity(j) + angular_velocity(j) * perp(ov.centroid - xj);

@@ -85,6 +85,7 @@ Sample Sample::load(std::istream& is) {
       static_cast<std::size_t>(s.offset_.back()) != s.body_.size() ||
       s.results_.size() != s.neighbors_.pairs.size())
     throw std::runtime_error("sample checkpoint is inconsistent (array sizes do not match)");
+  s.compute_body_normals();
   s.update_world_vertices();
   return s;
 }

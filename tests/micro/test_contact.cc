@@ -21,7 +21,7 @@ SampleParameters free_parameters(double E, double zeta, double dt) {
   p.time_step = dt;
   p.skin = 0.05;
   p.walls = false;
-  p.max_overlap_ratio = 1.0;
+  p.max_overlap_ratio = 2.0; // random pairs may nest
   return p;
 }
 

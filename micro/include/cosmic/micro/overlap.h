@@ -18,6 +18,16 @@ struct Overlap {
   int crossings = 0;       ///< number of boundary crossings found (2 in the regular case)
 };
 
+/// A convex polygon with what the overlap kernel can use precomputed: the unit outward normals of
+/// its edges (normal[k] belongs to the edge v[k] -> v[k+1]) and a circle that contains it.
+struct ConvexShape {
+  const Vec2* v = nullptr;
+  const Vec2* normal = nullptr;
+  int n = 0;
+  Vec2 centre{0, 0};
+  double radius = 0; ///< every vertex lies within radius of centre
+};
+
 /// Overlap of convex polygons p and q (both counter-clockwise).
 ///
 /// Returns false (and leaves `out` undefined) when they do not overlap with positive area.
@@ -26,6 +36,14 @@ struct Overlap {
 /// With more than two crossings the two farthest apart define the chord.
 /// Exact up to round-off: clipping p by the edge lines of q that actually cut it.
 bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_direction, Overlap& out);
+
+/// The same with precomputed edge normals and bounding circles: the form the force loop calls.
+/// Most edge lines of q are then dismissed with one dot product against p's bounding circle.
+bool convex_overlap(const ConvexShape& p, const ConvexShape& q, const Vec2& reference_direction,
+                    Overlap& out);
+
+/// Fills normal[k] with the unit outward normal of edge k of the counter-clockwise polygon p.
+void edge_normals(PolygonView p, Vec2* normal);
 
 /// Overlap of convex polygon p with the solid half-plane {x : (x - point) . inward_normal < 0},
 /// the wall whose free side is where inward_normal points. The normal of the result is

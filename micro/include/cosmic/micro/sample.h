@@ -12,6 +12,7 @@
 #include <cosmic/micro/contact_law.h>
 #include <cosmic/micro/integrator.h>
 #include <cosmic/micro/neighbor_list.h>
+#include <cosmic/micro/overlap.h>
 #include <cosmic/micro/polygon.h>
 #include <cosmic/micro/snapshot.h>
 #include <cosmic/micro/walls.h>
@@ -133,6 +134,11 @@ public:
 
 private:
   void update_world_vertices();
+  void compute_body_normals();
+  ConvexShape shape(int g) const {
+    return {world_.data() + offset_[g], world_normal_.data() + offset_[g], offset_[g + 1] - offset_[g],
+            centre_[g], bounding_radius_[g]};
+  }
   void compute_forces(bool update_history);
   void check_state() const;
 
@@ -140,6 +146,7 @@ private:
   Walls walls_;
   // grains
   std::vector<Vec2> body_;            ///< body-frame vertices, flat
+  std::vector<Vec2> body_normal_;     ///< unit outward edge normals in the body frame (derived)
   std::vector<std::int32_t> offset_{0}; ///< grain g: body_[offset_[g] .. offset_[g+1])
   std::vector<double> mass_, inertia_, area_, radius_, bounding_radius_;
   // state
@@ -149,7 +156,7 @@ private:
   double time_ = 0;
   NeighborList neighbors_;
   // work arrays, recomputed every step
-  std::vector<Vec2> world_, centre_;
+  std::vector<Vec2> world_, world_normal_, centre_;
   std::vector<PairResult> results_;
   std::vector<Vec2> force_;
   std::vector<double> torque_, accel_;

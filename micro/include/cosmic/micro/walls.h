@@ -19,17 +19,23 @@ struct Wall {
   double velocity = 0; ///< prescribed d(coordinate)/dt (velocity control) [m/s]
   double pressure = 0; ///< prescribed pressure, > 0 pushes into the box (pressure control) [Pa]
   // Results of the last force evaluation:
+  double servo_integral = 0; ///< integral part of the servo speed (pressure control) [m/s]
   Vec2 force{0, 0};           ///< total contact force the grains exert on the wall [N/m]
   double contact_stiffness = 0; ///< sum of k_n over its contacts [Pa]
   int contacts = 0;
 };
 
-/// Servo parameters of pressure-controlled walls: per step the wall moves along its inward
-/// normal by gain * (p L - F) / K, limited to max_speed * dt, where F is the force the grains
-/// exert on it, L its loaded length and K the sum of its contacts' normal stiffnesses.
+/// Servo of pressure-controlled walls, a PI controller of the wall speed along its inward normal:
+///   v = gain * e / (K dt) + v_i,   dv_i/dt = v_p / (integral_steps dt),   e = p L - F,
+/// limited to max_speed, where F is the force the grains exert on the wall, L its loaded length
+/// and K the sum of its contacts' normal stiffnesses. The proportional part alone removes the
+/// fraction `gain` of the force error per step but lags a moving target (the dilating side
+/// walls of a compression test) by an error proportional to the speed; the integral part
+/// learns that speed and removes the lag.
 struct ServoParameters {
-  double gain = 0.02;     ///< [-], the fraction of the force error removed per step
-  double max_speed = 0.0; ///< [m/s]; must be set > 0 for pressure control
+  double gain = 0.02;           ///< [-]; above ~0.1 the contact dampers make the loop unstable
+  double integral_steps = 500;  ///< integral time in steps [-]; 0 switches the integral off
+  double max_speed = 0.0;       ///< [m/s]; must be set > 0 for pressure control
 };
 
 class Walls {
