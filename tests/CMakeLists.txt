@@ -4,6 +4,7 @@ include(GoogleTest)
 # One executable per layer; each test case is registered with ctest individually.
 add_executable(test_micro
   micro/test_polygon.cc
+  micro/test_atomic_file.cc
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
