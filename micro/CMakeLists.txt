@@ -3,6 +3,8 @@ add_library(cosmic_micro
   src/polygon.cc
   src/overlap.cc
   src/atomic_file.cc
+  src/crc32.cc
+  src/snapshot_io.cc
 )
 add_library(cosmic::micro ALIAS cosmic_micro)
 target_include_directories(cosmic_micro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

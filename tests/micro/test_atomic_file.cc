@@ -1,3 +1,4 @@
+#include "expect_error.h"
 #include "temp_dir.h"
 
 #include <cosmic/micro/atomic_file.h>
@@ -8,25 +9,9 @@
 #include <sys/resource.h>
 
 using namespace cosmic::micro;
+using cosmic::test::expect_runtime_error;
 using cosmic::test::read_all;
 using cosmic::test::TempDir;
-
-namespace {
-
-/// Expects `f` to throw std::runtime_error whose message contains every given substring.
-template <class F>
-void expect_runtime_error(F&& f, std::initializer_list<std::string> substrings) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception thrown";
-  } catch (const std::runtime_error& e) {
-    const std::string msg = e.what();
-    for (const auto& s : substrings)
-      EXPECT_NE(msg.find(s), std::string::npos) << "message '" << msg << "' lacks '" << s << "'";
-  }
-}
-
-} // namespace
 
 TEST(AtomicFile, WritesContentAndLeavesNoTemporary) {
   TempDir dir;

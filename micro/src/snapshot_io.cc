@@ -1,0 +1,274 @@
+#include <cerrno>
+#include <cinttypes>
+#include <cosmic/micro/atomic_file.h>
+#include <cosmic/micro/snapshot_io.h>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::micro {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the snapshot layout is little-endian");
+static_assert(sizeof(Vec2) == 2 * sizeof(double), "Vec2 arrays are written as raw doubles");
+static_assert(sizeof(double) == 8 && sizeof(std::int32_t) == 4);
+
+namespace {
+
+/// Counts above this are refused (ids are int32).
+constexpr std::uint64_t max_count = 0x7FFFFFFFull;
+
+std::string hex64(std::uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "0x%016" PRIx64, v);
+  return buf;
+}
+
+std::string hex32(std::uint32_t v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "0x%08" PRIx32, v);
+  return buf;
+}
+
+/// File size implied by the counts (the counts must not exceed max_count).
+std::uint64_t expected_size(std::uint64_t n, std::uint64_t v, std::uint64_t c) {
+  const std::uint64_t ints = n + 1 + 2 * c;
+  const std::uint64_t padding = (ints % 2) * 4;
+  return snapshot_header_bytes + 8 * (6 * n + 2 * v + 7 * c) + 4 * ints + padding +
+         snapshot_trailer_bytes;
+}
+
+/// Appends raw bytes to a preallocated image.
+class Writer {
+public:
+  explicit Writer(std::string& out) : out_(out) {}
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof(T));
+  }
+  void bytes(const void* p, std::size_t n) {
+    if (n > 0)
+      std::memcpy(&out_[pos_], p, n);
+    pos_ += n;
+  }
+  std::size_t pos() const { return pos_; }
+
+private:
+  std::string& out_;
+  std::size_t pos_ = 0;
+};
+
+/// Reads raw bytes from an image whose size has been checked.
+class Reader {
+public:
+  Reader(std::string_view in, std::size_t pos) : in_(in), pos_(pos) {}
+  template <class T>
+  T value() {
+    T v;
+    bytes(&v, sizeof(T));
+    return v;
+  }
+  void bytes(void* p, std::size_t n) {
+    if (n > 0)
+      std::memcpy(p, in_.data() + pos_, n);
+    pos_ += n;
+  }
+  template <class T>
+  void array(std::vector<T>& v, std::size_t count) {
+    v.resize(count);
+    bytes(v.data(), count * sizeof(T));
+  }
+  std::size_t pos() const { return pos_; }
+
+private:
+  std::string_view in_;
+  std::size_t pos_;
+};
+
+[[noreturn]] void refuse(const std::string& name, const std::string& what) {
+  throw std::runtime_error("cannot read snapshot '" + name + "': " + what);
+}
+
+} // namespace
+
+std::string snapshot_consistency_error(const ContactNetworkSnapshot& s) {
+  const std::size_t n = s.grain_count();
+  std::ostringstream err;
+  auto size_error = [&](const char* field, std::size_t size, std::size_t expected) {
+    err << field << " has " << size << " entries, expected " << expected;
+    return err.str();
+  };
+  if (n > max_count || s.vertices.size() > max_count || s.contacts.size() > max_count)
+    return "counts inconsistent: more than 2^31-1 grains, vertices or contacts";
+  if (s.rotation.size() != n)
+    return size_error("rotation", s.rotation.size(), n);
+  if (s.velocity.size() != n)
+    return size_error("velocity", s.velocity.size(), n);
+  if (s.angular_velocity.size() != n)
+    return size_error("angular_velocity", s.angular_velocity.size(), n);
+  if (s.vertex_offset.size() != n + 1)
+    return size_error("vertex_offset", s.vertex_offset.size(), n + 1);
+  if (s.vertex_offset[0] != 0) {
+    err << "counts inconsistent: vertex_offset[0] is " << s.vertex_offset[0] << ", expected 0";
+    return err.str();
+  }
+  for (std::size_t g = 0; g < n; ++g)
+    if (s.vertex_offset[g + 1] < s.vertex_offset[g]) {
+      err << "counts inconsistent: vertex_offset not monotone at grain " << g << " ("
+          << s.vertex_offset[g] << " then " << s.vertex_offset[g + 1] << ")";
+      return err.str();
+    }
+  if (static_cast<std::size_t>(s.vertex_offset[n]) != s.vertices.size()) {
+    err << "counts inconsistent: last vertex_offset is " << s.vertex_offset[n] << " but there are "
+        << s.vertices.size() << " vertices";
+    return err.str();
+  }
+  const auto ni = static_cast<std::int64_t>(n);
+  for (std::size_t k = 0; k < s.contacts.size(); ++k) {
+    const auto& c = s.contacts[k];
+    const bool i_ok = c.i >= 0 && c.i < ni;
+    const bool j_ok = (c.j >= 0 && c.j < ni && c.j != c.i) || (c.j < 0 && c.j >= -4);
+    if (!i_ok || !j_ok) {
+      err << "counts inconsistent: contact " << k << " has grain ids (" << c.i << ", " << c.j
+          << ") out of range for " << n << " grains (j may be -1..-4 for a wall)";
+      return err.str();
+    }
+  }
+  return {};
+}
+
+std::string encode_snapshot(const ContactNetworkSnapshot& s) {
+  if (const auto err = snapshot_consistency_error(s); !err.empty())
+    throw std::runtime_error("snapshot of step " + std::to_string(s.step) + ": " + err);
+  const std::uint64_t n = s.grain_count(), v = s.vertices.size(), c = s.contacts.size();
+  std::string out(expected_size(n, v, c), '\0');
+  Writer w(out);
+  w.bytes(snapshot_magic, 8);
+  w.value(snapshot_format_version);
+  w.value(std::uint32_t{0});
+  w.value(s.run_id);
+  w.value(s.step);
+  w.value(s.time);
+  w.value(n);
+  w.value(v);
+  w.value(c);
+  w.bytes(s.wall_position, sizeof s.wall_position);
+  w.bytes(s.centre.data(), n * sizeof(Vec2));
+  w.bytes(s.rotation.data(), n * sizeof(double));
+  w.bytes(s.velocity.data(), n * sizeof(Vec2));
+  w.bytes(s.angular_velocity.data(), n * sizeof(double));
+  w.bytes(s.vertices.data(), v * sizeof(Vec2));
+  for (const auto& k : s.contacts)
+    w.bytes(k.point.data(), sizeof(Vec2));
+  for (const auto& k : s.contacts)
+    w.bytes(k.normal.data(), sizeof(Vec2));
+  for (const auto& k : s.contacts)
+    w.bytes(k.force.data(), sizeof(Vec2));
+  for (const auto& k : s.contacts)
+    w.value(k.overlap_area);
+  w.bytes(s.vertex_offset.data(), (n + 1) * sizeof(std::int32_t));
+  for (const auto& k : s.contacts)
+    w.value(k.i);
+  for (const auto& k : s.contacts)
+    w.value(k.j);
+  if ((n + 1 + 2 * c) % 2 != 0)
+    w.value(std::uint32_t{0});
+  w.bytes(snapshot_end_marker, 8);
+  w.value(crc32_ieee(out.data(), w.pos()));
+  return out;
+}
+
+void write_snapshot(const std::string& path, const ContactNetworkSnapshot& s) {
+  std::string image;
+  try {
+    image = encode_snapshot(s);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("cannot write snapshot '" + path + "': " + e.what());
+  }
+  write_file_atomically(path, image);
+}
+
+ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string& name,
+                                       std::optional<std::uint64_t> expected_run_id) {
+  const std::size_t size = bytes.size();
+  if (size < 8 || std::memcmp(bytes.data(), snapshot_magic, 8) != 0)
+    refuse(name, "not a cosmic contact-network snapshot (bad magic, expected \"COSMICSN\")");
+  if (size < snapshot_header_bytes)
+    refuse(name, "truncated: expected at least " + std::to_string(snapshot_header_bytes) +
+                     " bytes of header, file has " + std::to_string(size) + " bytes");
+  Reader r(bytes, 8);
+  const auto version = r.value<std::uint32_t>();
+  if (version != snapshot_format_version)
+    refuse(name, "snapshot format version " + std::to_string(version) +
+                     ", this build reads version " + std::to_string(snapshot_format_version));
+  r.value<std::uint32_t>(); // reserved
+  ContactNetworkSnapshot s;
+  s.run_id = r.value<std::uint64_t>();
+  s.step = r.value<std::int64_t>();
+  s.time = r.value<double>();
+  const auto n = r.value<std::uint64_t>();
+  const auto v = r.value<std::uint64_t>();
+  const auto c = r.value<std::uint64_t>();
+  r.bytes(s.wall_position, sizeof s.wall_position);
+  if (n > max_count || v > max_count || c > max_count)
+    refuse(name, "counts inconsistent: header says " + std::to_string(n) + " grains, " +
+                     std::to_string(v) + " vertices, " + std::to_string(c) +
+                     " contacts (corrupt header?)");
+  const std::uint64_t expected = expected_size(n, v, c);
+  if (size != expected)
+    refuse(name, std::string(size < expected ? "truncated" : "size mismatch (trailing data)") +
+                     ": expected " + std::to_string(expected) + " bytes for " + std::to_string(n) +
+                     " grains, " + std::to_string(v) + " vertices, " + std::to_string(c) +
+                     " contacts, file has " + std::to_string(size) + " bytes");
+  if (std::memcmp(bytes.data() + size - snapshot_trailer_bytes, snapshot_end_marker, 8) != 0)
+    refuse(name, "corrupt: end marker \"SNAP_END\" missing");
+  std::uint32_t stored;
+  std::memcpy(&stored, bytes.data() + size - 4, 4);
+  const std::uint32_t computed = crc32_ieee(bytes.data(), size - 4);
+  if (stored != computed)
+    refuse(name, "checksum mismatch (stored " + hex32(stored) + ", computed " + hex32(computed) +
+                     "): the file is corrupt");
+  if (expected_run_id && *expected_run_id != s.run_id)
+    refuse(name, "snapshot belongs to run " + hex64(s.run_id) + ", expected run " +
+                     hex64(*expected_run_id));
+
+  r.array(s.centre, n);
+  r.array(s.rotation, n);
+  r.array(s.velocity, n);
+  r.array(s.angular_velocity, n);
+  r.array(s.vertices, v);
+  s.contacts.resize(c);
+  for (auto& k : s.contacts)
+    r.bytes(k.point.data(), sizeof(Vec2));
+  for (auto& k : s.contacts)
+    r.bytes(k.normal.data(), sizeof(Vec2));
+  for (auto& k : s.contacts)
+    r.bytes(k.force.data(), sizeof(Vec2));
+  for (auto& k : s.contacts)
+    k.overlap_area = r.value<double>();
+  r.array(s.vertex_offset, n + 1);
+  for (auto& k : s.contacts)
+    k.i = r.value<std::int32_t>();
+  for (auto& k : s.contacts)
+    k.j = r.value<std::int32_t>();
+  if (const auto err = snapshot_consistency_error(s); !err.empty())
+    refuse(name, err);
+  return s;
+}
+
+ContactNetworkSnapshot read_snapshot(const std::string& path,
+                                     std::optional<std::uint64_t> expected_run_id) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    refuse(path, std::string("cannot open: ") + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::streamoff>(in.tellg());
+  in.seekg(0, std::ios::beg);
+  std::string image(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
+  if (size < 0 || !in.read(image.data(), size))
+    refuse(path, std::string("read error: ") + std::strerror(errno));
+  return decode_snapshot(image, path, expected_run_id);
+}
+
+} // namespace cosmic::micro
