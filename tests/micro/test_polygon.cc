@@ -1,4 +1,5 @@
 #include <cosmic/micro/polygon.h>
+
 #include <gtest/gtest.h>
 
 using namespace cosmic::micro;
