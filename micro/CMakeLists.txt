@@ -5,6 +5,9 @@ add_library(cosmic_micro
   src/atomic_file.cc
   src/crc32.cc
   src/snapshot_io.cc
+  src/vtu_builder.cc
+  src/vtk_output.cc
+  src/pvd_collection.cc
 )
 add_library(cosmic::micro ALIAS cosmic_micro)
 target_include_directories(cosmic_micro PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

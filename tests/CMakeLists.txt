@@ -6,6 +6,7 @@ add_executable(test_micro
   micro/test_polygon.cc
   micro/test_atomic_file.cc
   micro/test_snapshot_io.cc
+  micro/test_vtk_output.cc
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
