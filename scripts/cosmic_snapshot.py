@@ -1,3 +1,4 @@
+#!/usr/bin/python3
 """Reader of cosmic's binary contact-network snapshots (format version 1).
 
 The layout is documented in docs/snapshot-format.md and micro/include/cosmic/micro/snapshot_io.h.

@@ -11,6 +11,8 @@ add_executable(test_micro
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(scripts)
+
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
   add_subdirectory(macro)
 endif()

@@ -232,11 +232,14 @@ TEST(SnapshotIo, BiaxialSizedSnapshotRoundTripsQuickly) {
   const auto t1 = std::chrono::steady_clock::now();
   const auto back = read_snapshot(path, s.run_id);
   const auto t2 = std::chrono::steady_clock::now();
+  const auto image = encode_snapshot(s);
+  const auto t3 = std::chrono::steady_clock::now();
   expect_bit_identical(s, back);
   const double write_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
   const double read_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
   std::cout << "snapshot of " << s.grain_count() << " grains, " << s.contacts.size()
             << " contacts, " << std::filesystem::file_size(path) << " bytes: write " << write_ms
-            << " ms (incl. fsync), read " << read_ms << " ms\n";
+            << " ms (incl. fsync), read " << read_ms << " ms, encoding alone "
+            << std::chrono::duration<double, std::milli>(t3 - t2).count() << " ms\n";
   EXPECT_LT(write_ms, 2000.0); // a loose guard against pathologies, not a benchmark
 }

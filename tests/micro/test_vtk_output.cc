@@ -132,12 +132,19 @@ TEST(VtkOutput, BiaxialSizedFilesWriteQuickly) {
   const auto t1 = clock::now();
   write_contacts_vtu(dir.file("contacts.vtu"), s);
   const auto t2 = clock::now();
+  const auto grains_bytes = encode_grains_vtu(s);
+  const auto t3 = clock::now();
+  const auto contacts_bytes = encode_contacts_vtu(s);
+  const auto t4 = clock::now();
   const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
   std::cout << s.grain_count() << " grains: grains.vtu "
             << std::filesystem::file_size(dir.file("grains.vtu")) << " bytes in " << ms(t1 - t0)
             << " ms; " << s.contacts.size() << " contacts: contacts.vtu "
             << std::filesystem::file_size(dir.file("contacts.vtu")) << " bytes in " << ms(t2 - t1)
-            << " ms (incl. fsync)\n";
+            << " ms (incl. fsync); encoding alone " << ms(t3 - t2) << " + " << ms(t4 - t3)
+            << " ms\n";
+  EXPECT_EQ(grains_bytes, read_all(dir.file("grains.vtu")));
+  EXPECT_EQ(contacts_bytes, read_all(dir.file("contacts.vtu")));
   const auto g = parse_file(dir.file("grains.vtu"));
   EXPECT_EQ(g.cells, s.grain_count());
   EXPECT_EQ(g.points, s.vertices.size());
