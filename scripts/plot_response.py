@@ -24,17 +24,31 @@ REQUIRED = ("step", "time", "eps11", "eps22", "eps_v", "T11", "T22")
 
 
 def read_response(path):
-    """The columns of response.csv as a dict of float arrays (by header name)."""
+    """The columns of response.csv as a dict of float arrays (by header name).
+
+    Rows with a wrong number of fields or unparsable numbers (e.g. a last line being written
+    by a running job) are skipped with a note on stderr.
+    """
     with open(path) as f:
         header = f.readline().strip().split(",")
-    missing = [c for c in REQUIRED if c not in header]
-    if missing:
-        raise ValueError(f"{path}: missing columns {', '.join(missing)} (header: {header})")
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    if data.shape[0] == 0:
+        missing = [c for c in REQUIRED if c not in header]
+        if missing:
+            raise ValueError(f"{path}: missing columns {', '.join(missing)} (header: {header})")
+        rows, skipped = [], 0
+        for line in f:
+            fields = line.strip().split(",")
+            if len(fields) != len(header):
+                skipped += 1 if line.strip() else 0
+                continue
+            try:
+                rows.append([float(x) for x in fields])
+            except ValueError:
+                skipped += 1
+    if skipped:
+        print(f"plot_response: {path}: skipped {skipped} malformed row(s)", file=sys.stderr)
+    if not rows:
         raise ValueError(f"{path}: no data rows")
-    if data.shape[1] != len(header):
-        raise ValueError(f"{path}: {data.shape[1]} columns in the data, {len(header)} in the header")
+    data = np.array(rows)
     return {name: data[:, k] for k, name in enumerate(header)}
 
 

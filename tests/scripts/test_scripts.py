@@ -101,6 +101,7 @@ def write_response_csv(path):
         for k, e in enumerate(eps):
             f.write(f"{k * 100},{k * 1e-3:.6g},{e / 2:.8g},{-e:.8g},{eps_v[k]:.8g},-100000,"
                     f"{-s[k]:.8g},1e-6,4.1,0.002\n")
+        f.write("40000,0.4,0.05,-0.1")  # a row still being written by a running job
     k = int(np.argmax(s))
     return s[k] / 1e3, 100 * eps[k]
 
@@ -123,6 +124,7 @@ def test_plots(folder, tmp):
     check(r.returncode == 0 and is_png(os.path.join(out_dir, "response.png")), "plot_response")
     check(f"peak -T22 = {peak_stress:.4g} kPa at -eps22 = {peak_strain:.3g} %" in r.stdout,
           "peak reported")
+    check("400 rows" in r.stdout and "skipped 1 malformed row" in r.stderr, "partial row skipped")
     png = os.path.join(tmp, "r.png")
     check(run([os.path.join(SCRIPTS, "plot_response.py"), out_dir, "-o", png]).returncode == 0
           and is_png(png), "plot_response -o")
