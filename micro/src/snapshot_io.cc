@@ -107,6 +107,8 @@ std::string snapshot_consistency_error(const ContactNetworkSnapshot& s) {
     return size_error("velocity", s.velocity.size(), n);
   if (s.angular_velocity.size() != n)
     return size_error("angular_velocity", s.angular_velocity.size(), n);
+  if (n == 0 && s.vertex_offset.empty() && s.vertices.empty())
+    return {}; // a default-constructed, empty snapshot
   if (s.vertex_offset.size() != n + 1)
     return size_error("vertex_offset", s.vertex_offset.size(), n + 1);
   if (s.vertex_offset[0] != 0) {
@@ -167,7 +169,10 @@ std::string encode_snapshot(const ContactNetworkSnapshot& s) {
     w.bytes(k.force.data(), sizeof(Vec2));
   for (const auto& k : s.contacts)
     w.value(k.overlap_area);
-  w.bytes(s.vertex_offset.data(), (n + 1) * sizeof(std::int32_t));
+  if (s.vertex_offset.empty())
+    w.value(std::int32_t{0}); // empty snapshot without offsets
+  else
+    w.bytes(s.vertex_offset.data(), (n + 1) * sizeof(std::int32_t));
   for (const auto& k : s.contacts)
     w.value(k.i);
   for (const auto& k : s.contacts)

@@ -108,9 +108,9 @@ TEST_F(SnapshotFile, MatchingRunIdIsAccepted) {
 
 TEST(SnapshotIo, EmptyAndOddSizedSnapshotsRoundTrip) {
   TempDir dir;
-  ContactNetworkSnapshot empty;
-  empty.vertex_offset = {0};
+  ContactNetworkSnapshot empty; // default-constructed: even vertex_offset is empty
   write_snapshot(dir.file("empty.bin"), empty);
+  empty.vertex_offset = {0};
   expect_bit_identical(empty, read_snapshot(dir.file("empty.bin")));
   auto two = small_snapshot(); // N + 1 + 2C odd: exercises the padding
   two.contacts.pop_back();

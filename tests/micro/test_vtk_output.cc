@@ -99,7 +99,6 @@ TEST(VtkOutput, ContactsFileHasLinesFromCentreToCentreOrWall) {
 TEST(VtkOutput, EmptySnapshotGivesEmptyValidFiles) {
   TempDir dir;
   ContactNetworkSnapshot s;
-  s.vertex_offset = {0};
   write_grains_vtu(dir.file("g.vtu"), s);
   write_contacts_vtu(dir.file("c.vtu"), s);
   for (const char* name : {"g.vtu", "c.vtu"}) {

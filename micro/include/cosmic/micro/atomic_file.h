@@ -7,6 +7,7 @@
 /// on one file system), are flushed and fsync'ed, and the temporary is then renamed over the
 /// target (atomic on POSIX). The folder is fsync'ed afterwards so the rename itself is durable.
 /// On any failure the temporary is removed and the old target is left untouched.
+/// The temporary's name depends on the process only: one writer per path at a time.
 
 #include <functional>
 #include <ostream>

@@ -75,6 +75,7 @@ ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string
 /// Empty if `s` is consistent, else what is wrong: array sizes differing from grain_count(),
 /// vertex_offset not of size N+1, not starting at 0, decreasing, or not ending at the vertex
 /// count, contact ids out of range (i in [0, N), j in [0, N) or a wall -1..-4, i != j).
+/// An empty snapshot may leave vertex_offset empty (it is written, and read back, as {0}).
 std::string snapshot_consistency_error(const ContactNetworkSnapshot& s);
 
 } // namespace cosmic::micro
