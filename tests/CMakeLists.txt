@@ -10,9 +10,14 @@ add_executable(test_micro
   micro/test_overlap_paths.cc
   micro/test_packing.cc
   micro/test_overlap.cc
+  micro/test_atomic_file.cc
+  micro/test_snapshot_io.cc
+  micro/test_vtk_output.cc
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(scripts)
 
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
   add_subdirectory(macro)
