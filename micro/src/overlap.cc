@@ -1,6 +1,5 @@
-#include <cosmic/micro/overlap.h>
-
 #include <cmath>
+#include <cosmic/micro/overlap.h>
 
 namespace cosmic::micro {
 
@@ -156,9 +155,22 @@ int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices) {
   const int n = clip_polygons(p, q, buf_a, buf_b, v);
   if (n < 3)
     return 0;
+  // Same criterion as convex_overlap: no positive area, no overlap (a vertex touching a vertex
+  // or an edge used to come out as a degenerate polygon of repeated points).
+  double area;
+  Vec2 c;
+  area_centroid(v, n, area, c);
+  if (!(area > 0.0))
+    return 0;
+  // A vertex of one polygon lying exactly on the other's boundary is emitted twice by the clip;
+  // drop exact repeats so that the result is a proper polygon.
+  int k = 0;
   for (int i = 0; i < n; ++i)
-    out_vertices[i] = v[i].x;
-  return n;
+    if (k == 0 || v[i].x != out_vertices[k - 1])
+      out_vertices[k++] = v[i].x;
+  while (k > 1 && out_vertices[k - 1] == out_vertices[0])
+    --k;
+  return k >= 3 ? k : 0;
 }
 
 bool halfplane_overlap(PolygonView p, const Vec2& point, const Vec2& inward_normal, Overlap& out) {

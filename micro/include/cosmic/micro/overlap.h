@@ -33,7 +33,9 @@ bool convex_overlap(PolygonView p, PolygonView q, const Vec2& reference_directio
 bool halfplane_overlap(PolygonView p, const Vec2& point, const Vec2& inward_normal, Overlap& out);
 
 /// The overlap polygon itself (vertices counter-clockwise) written to `out_vertices`, which must
-/// hold p.n + q.n entries; returns the vertex count (0 if none). For tests and output.
+/// hold p.n + q.n entries; returns the vertex count, 0 when convex_overlap would return false
+/// (no overlap with positive area). Exactly repeated vertices (a vertex of one polygon on the
+/// boundary of the other) are emitted once. For tests and output.
 int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices);
 
 } // namespace cosmic::micro
