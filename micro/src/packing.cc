@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cosmic/micro/packing.h>
 #include <cosmic/micro/polygon.h>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -35,15 +36,21 @@ void require(bool ok, const char* field, const std::string& what) {
                                 what);
 }
 
+std::string str(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
 void validate(const PackingParameters& p) {
   require(std::isfinite(p.width) && p.width > 0.0, "width",
-          "must be positive and finite (got " + std::to_string(p.width) + ")");
+          "must be positive and finite (got " + str(p.width) + ")");
   require(std::isfinite(p.height) && p.height > 0.0, "height",
-          "must be positive and finite (got " + std::to_string(p.height) + ")");
+          "must be positive and finite (got " + str(p.height) + ")");
   require(p.target_grains > 0, "target_grains",
           "must be positive (got " + std::to_string(p.target_grains) + ")");
   require(p.disorder >= 0.0 && p.disorder <= 1.0, "disorder",
-          "must lie in [0, 1] (got " + std::to_string(p.disorder) + ")");
+          "must lie in [0, 1] (got " + str(p.disorder) + ")");
 }
 
 /// Removes, cyclically, vertices closer than `dup_tol` to their predecessor and vertices where
@@ -97,9 +104,13 @@ Lattice make_lattice(const PackingParameters& p) {
   // nx * ny close to the target and the two spacings that fill the box, W / nx and
   // H / (ny sqrt(3) / 2), close to each other (near-isotropic cells).
   const long n_target = p.target_grains;
+  // Isotropic estimate of the row length; beyond 4x it the spacing ratio alone costs more than
+  // any candidate near it, so the search can stop there.
+  const double nx_iso = p.width / std::sqrt(p.width * p.height / (n_target * sqrt3_half));
+  const long nx_max = std::min(n_target, static_cast<long>(4.0 * nx_iso) + 2);
   Lattice best;
   double best_cost = 1e300;
-  for (long nx = 1; nx <= n_target; ++nx) {
+  for (long nx = 1; nx <= nx_max; ++nx) {
     for (long ny : {n_target / nx, n_target / nx + 1}) {
       if (ny < 1)
         continue;

@@ -102,7 +102,9 @@ TEST(Packing, AreasSumToTheBoxAndSidesAreCoveredExactly) {
   for (double disorder : {0.0, 0.5, 1.0}) {
     const double w = 0.7, h = 1.9;
     const Packing pk = voronoi_packing(params(w, h, 2500, disorder, 7));
-    double total = 0.0;
+    // Long double accumulation: with N equal terms the rounding of a plain double sum grows
+    // like N eps (2e-12 for 1e5 cells) and would mask the tiling error being tested.
+    long double total = 0.0;
     // Lengths of the cell edges lying on each side (x = 0, x = w, y = 0, y = h).
     double side[4] = {0, 0, 0, 0};
     for (int g = 0; g < pk.size(); ++g) {
@@ -122,7 +124,7 @@ TEST(Packing, AreasSumToTheBoxAndSidesAreCoveredExactly) {
           side[3] += len;
       }
     }
-    EXPECT_NEAR(total, w * h, 1e-12 * w * h) << "disorder " << disorder;
+    EXPECT_NEAR(static_cast<double>(total), w * h, 1e-12 * w * h) << "disorder " << disorder;
     EXPECT_NEAR(side[0], h, 1e-12 * h);
     EXPECT_NEAR(side[1], h, 1e-12 * h);
     EXPECT_NEAR(side[2], w, 1e-12 * w);
@@ -253,6 +255,9 @@ TEST(Packing, DisorderWidensTheSizeDistribution) {
       const Packing pk = voronoi_packing(params(w, h, 2500, disorder, seed));
       cv += interior_area_cv(pk, w, h, 2.0 * pk.spacing) / 3.0;
     }
+    std::printf(
+        "[ cv       ] disorder %.1f: coefficient of variation of interior cell areas %.4f\n",
+        disorder, cv);
     if (disorder == 0.0)
       EXPECT_LT(cv, 1e-9);
     EXPECT_GT(cv, previous) << "disorder " << disorder;
