@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cosmic/micro/overlap.h>
 
@@ -191,13 +192,17 @@ int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices) {
   area_centroid(v, n, area, c);
   if (!(area > 0.0))
     return 0;
-  // A vertex of one polygon lying exactly on the other's boundary is emitted twice by the clip;
-  // drop exact repeats so that the result is a proper polygon.
+  // A vertex of one polygon lying on the other's boundary is emitted twice by the clip (up to
+  // round-off of the unit normals); drop such repeats so that the result is a proper polygon.
+  double extent2 = 0.0;
+  for (int i = 1; i < n; ++i)
+    extent2 = std::max(extent2, (v[i].x - v[0].x).squaredNorm());
+  const double tol2 = 1e-24 * extent2; // (1e-12 of the size)^2
   int k = 0;
   for (int i = 0; i < n; ++i)
-    if (k == 0 || v[i].x != out_vertices[k - 1])
+    if (k == 0 || (v[i].x - out_vertices[k - 1]).squaredNorm() > tol2)
       out_vertices[k++] = v[i].x;
-  while (k > 1 && out_vertices[k - 1] == out_vertices[0])
+  while (k > 1 && (out_vertices[k - 1] - out_vertices[0]).squaredNorm() <= tol2)
     --k;
   return k >= 3 ? k : 0;
 }
