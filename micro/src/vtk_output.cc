@@ -5,6 +5,8 @@
 #include <cosmic/micro/vtk_output.h>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 namespace cosmic::micro {
 namespace {
@@ -19,37 +21,46 @@ void check(const ContactNetworkSnapshot& s, const char* what) {
 }
 
 void add_time(detail::VtuBuilder& b, const ContactNetworkSnapshot& s) {
-  *b.add_typed<double>("FieldData", "Float64", "TimeValue", 1, 1) = s.time;
-  *b.add_typed<std::int64_t>("FieldData", "Int64", "Step", 1, 1) = s.step;
+  b.add("FieldData", "TimeValue", 1, std::vector<double>{s.time});
+  b.add("FieldData", "Step", 1, std::vector<std::int64_t>{s.step});
 }
 
-/// Copies 2D vectors into a 3-component array with z = 0.
-void put_xyz(double* out, const Vec2& v) {
-  out[0] = v.x();
-  out[1] = v.y();
-  out[2] = 0.0;
-}
-
+/// Adds n 2D vectors as a 3-component array with z = 0.
 template <class F>
 void add_vec3(detail::VtuBuilder& b, const char* section, const char* name, std::size_t n,
               F&& vec_of) {
-  double* p = b.add_typed<double>(section, "Float64", name, 3, n);
-  for (std::size_t k = 0; k < n; ++k)
-    put_xyz(p + 3 * k, vec_of(k));
+  std::vector<double> v(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 x = vec_of(k);
+    v[3 * k] = x.x();
+    v[3 * k + 1] = x.y();
+    v[3 * k + 2] = 0.0;
+  }
+  b.add(section, name, 3, std::move(v));
 }
 
-template <class F>
-void add_scalar(detail::VtuBuilder& b, const char* name, std::size_t n, F&& value_of) {
-  double* p = b.add_typed<double>("CellData", "Float64", name, 1, n);
+/// Adds a scalar cell array of type T with values value_of(k), k < n.
+template <class T, class F>
+void add_cell_scalar(detail::VtuBuilder& b, const char* name, std::size_t n, F&& value_of) {
+  std::vector<T> v(n);
   for (std::size_t k = 0; k < n; ++k)
-    p[k] = value_of(k);
+    v[k] = static_cast<T>(value_of(k));
+  b.add("CellData", name, 1, std::move(v));
 }
 
+/// Adds the Cells section: connectivity 0..points-1 (every cell's points are consecutive), the
+/// end offset of every cell, and one VTK type for all cells.
 template <class F>
-void add_int(detail::VtuBuilder& b, const char* name, std::size_t n, F&& value_of) {
-  auto* p = b.add_typed<std::int32_t>("CellData", "Int32", name, 1, n);
-  for (std::size_t k = 0; k < n; ++k)
-    p[k] = static_cast<std::int32_t>(value_of(k));
+void add_cells(detail::VtuBuilder& b, std::size_t points, std::size_t cells, F&& end_of,
+               std::uint8_t type) {
+  std::vector<std::int64_t> conn(points), off(cells);
+  for (std::size_t p = 0; p < points; ++p)
+    conn[p] = static_cast<std::int64_t>(p);
+  for (std::size_t c = 0; c < cells; ++c)
+    off[c] = static_cast<std::int64_t>(end_of(c));
+  b.add("Cells", "connectivity", 1, std::move(conn));
+  b.add("Cells", "offsets", 1, std::move(off));
+  b.add("Cells", "types", 1, std::vector<std::uint8_t>(cells, type));
 }
 
 } // namespace
@@ -59,19 +70,14 @@ std::string encode_grains_vtu(const ContactNetworkSnapshot& s) {
   const std::size_t n = s.grain_count(), v = s.vertices.size();
   detail::VtuBuilder b(v, n);
   add_time(b, s);
-  add_int(b, "id", n, [](std::size_t g) { return g; });
-  add_scalar(b, "rotation", n, [&](std::size_t g) { return s.rotation[g]; });
+  add_cell_scalar<std::int32_t>(b, "id", n, [](std::size_t g) { return g; });
+  add_cell_scalar<double>(b, "rotation", n, [&](std::size_t g) { return s.rotation[g]; });
   add_vec3(b, "CellData", "velocity", n, [&](std::size_t g) { return s.velocity[g]; });
-  add_scalar(b, "angular_velocity", n, [&](std::size_t g) { return s.angular_velocity[g]; });
+  add_cell_scalar<double>(b, "angular_velocity", n,
+                          [&](std::size_t g) { return s.angular_velocity[g]; });
   add_vec3(b, "Points", "Points", v, [&](std::size_t k) { return s.vertices[k]; });
-  auto* conn = b.add_typed<std::int64_t>("Cells", "Int64", "connectivity", 1, v);
-  for (std::size_t k = 0; k < v; ++k)
-    conn[k] = static_cast<std::int64_t>(k);
-  auto* off = b.add_typed<std::int64_t>("Cells", "Int64", "offsets", 1, n);
-  for (std::size_t g = 0; g < n; ++g)
-    off[g] = s.vertex_offset[g + 1];
-  auto* types = b.add_typed<std::uint8_t>("Cells", "UInt8", "types", 1, n);
-  std::memset(types, vtk_polygon, n);
+  add_cells(
+      b, v, n, [&](std::size_t g) { return s.vertex_offset[g + 1]; }, vtk_polygon);
   return b.finish();
 }
 
@@ -81,28 +87,23 @@ std::string encode_contacts_vtu(const ContactNetworkSnapshot& s) {
   const std::size_t n = c.size();
   detail::VtuBuilder b(2 * n, n);
   add_time(b, s);
-  add_scalar(b, "force_magnitude", n, [&](std::size_t k) { return c[k].force.norm(); });
+  add_cell_scalar<double>(b, "force_magnitude", n,
+                          [&](std::size_t k) { return c[k].force.norm(); });
   add_vec3(b, "CellData", "normal_force", n,
            [&](std::size_t k) -> Vec2 { return c[k].force.dot(c[k].normal) * c[k].normal; });
   add_vec3(b, "CellData", "force", n, [&](std::size_t k) { return c[k].force; });
-  add_scalar(b, "overlap_area", n, [&](std::size_t k) { return c[k].overlap_area; });
-  add_int(b, "is_wall", n, [&](std::size_t k) { return c[k].is_wall() ? 1 : 0; });
-  add_int(b, "i", n, [&](std::size_t k) { return c[k].i; });
-  add_int(b, "j", n, [&](std::size_t k) { return c[k].j; });
+  add_cell_scalar<double>(b, "overlap_area", n, [&](std::size_t k) { return c[k].overlap_area; });
+  add_cell_scalar<std::int32_t>(b, "is_wall", n, [&](std::size_t k) { return c[k].is_wall(); });
+  add_cell_scalar<std::int32_t>(b, "i", n, [&](std::size_t k) { return c[k].i; });
+  add_cell_scalar<std::int32_t>(b, "j", n, [&](std::size_t k) { return c[k].j; });
   add_vec3(b, "Points", "Points", 2 * n, [&](std::size_t p) -> Vec2 {
     const auto& k = c[p / 2];
     if (p % 2 == 0)
       return s.centre[k.i];
     return k.is_wall() ? k.point : s.centre[k.j];
   });
-  auto* conn = b.add_typed<std::int64_t>("Cells", "Int64", "connectivity", 1, 2 * n);
-  for (std::size_t p = 0; p < 2 * n; ++p)
-    conn[p] = static_cast<std::int64_t>(p);
-  auto* off = b.add_typed<std::int64_t>("Cells", "Int64", "offsets", 1, n);
-  for (std::size_t k = 0; k < n; ++k)
-    off[k] = static_cast<std::int64_t>(2 * (k + 1));
-  auto* types = b.add_typed<std::uint8_t>("Cells", "UInt8", "types", 1, n);
-  std::memset(types, vtk_line, n);
+  add_cells(
+      b, 2 * n, n, [](std::size_t k) { return 2 * (k + 1); }, vtk_line);
   return b.finish();
 }
 

@@ -38,26 +38,33 @@ std::string format_double(double v) {
   return buf;
 }
 
-char* VtuBuilder::add(const std::string& section, const std::string& type, const std::string& name,
-                      int components, std::size_t tuples, std::size_t bytes) {
-  arrays_.push_back({section, type, name, components, tuples, appended_.size()});
-  const std::uint64_t header = bytes;
-  const std::size_t start = appended_.size();
-  appended_.resize(start + sizeof header + bytes);
-  std::memcpy(&appended_[start], &header, sizeof header);
-  return &appended_[start + sizeof header];
+std::pair<const char*, std::size_t> VtuBuilder::Array::bytes() const {
+  return std::visit(
+      [](const auto& v) {
+        using T = typename std::decay_t<decltype(v)>::value_type;
+        return std::pair<const char*, std::size_t>(reinterpret_cast<const char*>(v.data()),
+                                                   v.size() * sizeof(T));
+      },
+      values);
 }
 
 std::string VtuBuilder::finish() const {
+  // Offsets of the blocks ("UInt64 byte count, bytes") relative to the byte after the '_'.
+  std::vector<std::size_t> offsets;
+  std::size_t appended = 0;
+  for (const auto& a : arrays_) {
+    offsets.push_back(appended);
+    appended += sizeof(std::uint64_t) + a.bytes().second;
+  }
   std::string x;
-  x.reserve(appended_.size() + 4096);
   x += "<?xml version=\"1.0\"?>\n"
        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
        "header_type=\"UInt64\">\n"
        "  <UnstructuredGrid>\n";
   auto section = [&](const char* name, const char* indent) {
     bool open = false;
-    for (const auto& a : arrays_) {
+    for (std::size_t k = 0; k < arrays_.size(); ++k) {
+      const auto& a = arrays_[k];
       if (a.section != name)
         continue;
       if (!open)
@@ -65,9 +72,9 @@ std::string VtuBuilder::finish() const {
       open = true;
       x += std::string(indent) + "  <DataArray type=\"" + a.type + "\" Name=\"" +
            xml_escape(a.name) + "\" NumberOfComponents=\"" + std::to_string(a.components) + "\"";
-      if (a.section == std::string("FieldData"))
+      if (a.section == "FieldData")
         x += " NumberOfTuples=\"" + std::to_string(a.tuples) + "\"";
-      x += " format=\"appended\" offset=\"" + std::to_string(a.offset) + "\"/>\n";
+      x += " format=\"appended\" offset=\"" + std::to_string(offsets[k]) + "\"/>\n";
     }
     if (open)
       x += std::string(indent) + "</" + name + ">\n";
@@ -82,9 +89,15 @@ std::string VtuBuilder::finish() const {
        "  </UnstructuredGrid>\n"
        "  <AppendedData encoding=\"raw\">\n"
        "   _";
-  x += appended_;
-  x += "\n  </AppendedData>\n"
-       "</VTKFile>\n";
+  const char tail[] = "\n  </AppendedData>\n</VTKFile>\n";
+  x.reserve(x.size() + appended + sizeof tail);
+  for (const auto& a : arrays_) {
+    const auto [data, bytes] = a.bytes();
+    const std::uint64_t header = bytes;
+    x.append(reinterpret_cast<const char*>(&header), sizeof header);
+    x.append(data, bytes);
+  }
+  x += tail;
   return x;
 }
 

@@ -6,6 +6,9 @@
 
 #include <cstdint>
 #include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace cosmic::micro::detail {
@@ -20,31 +23,47 @@ class VtuBuilder {
 public:
   VtuBuilder(std::size_t points, std::size_t cells) : points_(points), cells_(cells) {}
 
-  /// Adds a data array; `section` is one of FieldData, CellData, Points, Cells. `type` is a VTK
-  /// type name (Float64, Int64, Int32, UInt8). Returns the buffer to fill, of `bytes` bytes;
-  /// it stays valid only until the next add().
-  char* add(const std::string& section, const std::string& type, const std::string& name,
-            int components, std::size_t tuples, std::size_t bytes);
-
+  /// Adds a data array of `values.size() / components` tuples; `section` is one of FieldData,
+  /// CellData, Points, Cells. The VTK type (Float64, Int64, Int32, UInt8) follows from T. The
+  /// values are kept (moved in) until finish() copies them once into the file image.
   template <class T>
-  T* add_typed(const std::string& section, const std::string& type, const std::string& name,
-               int components, std::size_t tuples) {
-    return reinterpret_cast<T*>(
-        add(section, type, name, components, tuples, sizeof(T) * components * tuples));
+  void add(const std::string& section, const std::string& name, int components,
+           std::vector<T> values) {
+    Array a{section,          vtk_type<T>(), name, components, values.size() / components,
+            std::move(values)};
+    arrays_.push_back(std::move(a));
   }
 
   /// The complete file.
   std::string finish() const;
 
 private:
+  template <class T>
+  static const char* vtk_type() {
+    if constexpr (std::is_same_v<T, double>)
+      return "Float64";
+    else if constexpr (std::is_same_v<T, std::int64_t>)
+      return "Int64";
+    else if constexpr (std::is_same_v<T, std::int32_t>)
+      return "Int32";
+    else {
+      static_assert(std::is_same_v<T, std::uint8_t>, "unsupported VTK array type");
+      return "UInt8";
+    }
+  }
+
   struct Array {
     std::string section, type, name;
     int components;
-    std::size_t tuples, offset;
+    std::size_t tuples;
+    std::variant<std::vector<double>, std::vector<std::int64_t>, std::vector<std::int32_t>,
+                 std::vector<std::uint8_t>>
+        values;
+    /// The raw bytes of the values.
+    std::pair<const char*, std::size_t> bytes() const;
   };
   std::size_t points_, cells_;
   std::vector<Array> arrays_;
-  std::string appended_;
 };
 
 } // namespace cosmic::micro::detail
