@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cosmic/micro/atomic_file.h>
@@ -194,38 +195,81 @@ void write_snapshot(const std::string& path, const ContactNetworkSnapshot& s) {
   write_file_atomically(path, image);
 }
 
-ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string& name,
-                                       std::optional<std::uint64_t> expected_run_id) {
-  const std::size_t size = bytes.size();
-  if (size < 8 || std::memcmp(bytes.data(), snapshot_magic, 8) != 0)
+namespace {
+
+/// Checks magic, version and counts of the first bytes of a file (at least the header if the
+/// file is that long); `size` is the whole file's size.
+SnapshotHeader decode_header(std::string_view bytes, std::uint64_t size, const std::string& name) {
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), snapshot_magic, 8) != 0)
     refuse(name, "not a cosmic contact-network snapshot (bad magic, expected \"COSMICSN\")");
-  if (size < snapshot_header_bytes)
+  if (bytes.size() < snapshot_header_bytes)
     refuse(name, "truncated: expected at least " + std::to_string(snapshot_header_bytes) +
                      " bytes of header, file has " + std::to_string(size) + " bytes");
   Reader r(bytes, 8);
-  const auto version = r.value<std::uint32_t>();
-  if (version != snapshot_format_version)
-    refuse(name, "snapshot format version " + std::to_string(version) +
+  SnapshotHeader h;
+  h.format_version = r.value<std::uint32_t>();
+  if (h.format_version != snapshot_format_version)
+    refuse(name, "snapshot format version " + std::to_string(h.format_version) +
                      ", this build reads version " + std::to_string(snapshot_format_version));
   r.value<std::uint32_t>(); // reserved
-  ContactNetworkSnapshot s;
-  s.run_id = r.value<std::uint64_t>();
-  s.step = r.value<std::int64_t>();
-  s.time = r.value<double>();
-  const auto n = r.value<std::uint64_t>();
-  const auto v = r.value<std::uint64_t>();
-  const auto c = r.value<std::uint64_t>();
-  r.bytes(s.wall_position, sizeof s.wall_position);
+  h.run_id = r.value<std::uint64_t>();
+  h.step = r.value<std::int64_t>();
+  h.time = r.value<double>();
+  const auto n = h.grain_count = r.value<std::uint64_t>();
+  const auto v = h.vertex_count = r.value<std::uint64_t>();
+  const auto c = h.contact_count = r.value<std::uint64_t>();
+  r.bytes(h.wall_position, sizeof h.wall_position);
   if (n > max_count || v > max_count || c > max_count)
     refuse(name, "counts inconsistent: header says " + std::to_string(n) + " grains, " +
                      std::to_string(v) + " vertices, " + std::to_string(c) +
                      " contacts (corrupt header?)");
-  const std::uint64_t expected = expected_size(n, v, c);
-  if (size != expected)
-    refuse(name, std::string(size < expected ? "truncated" : "size mismatch (trailing data)") +
-                     ": expected " + std::to_string(expected) + " bytes for " + std::to_string(n) +
-                     " grains, " + std::to_string(v) + " vertices, " + std::to_string(c) +
-                     " contacts, file has " + std::to_string(size) + " bytes");
+  h.file_bytes = expected_size(n, v, c);
+  if (size != h.file_bytes)
+    refuse(name, std::string(size < h.file_bytes ? "truncated" : "size mismatch (trailing data)") +
+                     ": expected " + std::to_string(h.file_bytes) + " bytes for " +
+                     std::to_string(n) + " grains, " + std::to_string(v) + " vertices, " +
+                     std::to_string(c) + " contacts, file has " + std::to_string(size) + " bytes");
+  return h;
+}
+
+void check_run_id(const SnapshotHeader& h, std::optional<std::uint64_t> expected_run_id,
+                  const std::string& name) {
+  if (expected_run_id && *expected_run_id != h.run_id)
+    refuse(name, "snapshot belongs to run " + hex64(h.run_id) + ", expected run " +
+                     hex64(*expected_run_id));
+}
+
+} // namespace
+
+SnapshotHeader read_snapshot_header(const std::string& path,
+                                    std::optional<std::uint64_t> expected_run_id) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    refuse(path, std::string("cannot open: ") + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::streamoff>(in.tellg());
+  in.seekg(0, std::ios::beg);
+  std::string head(static_cast<std::size_t>(std::min<std::streamoff>(
+                       std::max<std::streamoff>(size, 0), snapshot_header_bytes)),
+                   '\0');
+  if (size < 0 || !in.read(head.data(), static_cast<std::streamsize>(head.size())))
+    refuse(path, std::string("read error: ") + std::strerror(errno));
+  const auto h = decode_header(head, static_cast<std::uint64_t>(size), path);
+  check_run_id(h, expected_run_id, path);
+  return h;
+}
+
+ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string& name,
+                                       std::optional<std::uint64_t> expected_run_id) {
+  const std::size_t size = bytes.size();
+  const SnapshotHeader h = decode_header(bytes, size, name);
+  const std::uint64_t n = h.grain_count, v = h.vertex_count, c = h.contact_count;
+  ContactNetworkSnapshot s;
+  s.run_id = h.run_id;
+  s.step = h.step;
+  s.time = h.time;
+  std::copy(h.wall_position, h.wall_position + 4, s.wall_position);
+  Reader r(bytes, snapshot_header_bytes);
   if (std::memcmp(bytes.data() + size - snapshot_trailer_bytes, snapshot_end_marker, 8) != 0)
     refuse(name, "corrupt: end marker \"SNAP_END\" missing");
   std::uint32_t stored;
@@ -234,9 +278,7 @@ ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string
   if (stored != computed)
     refuse(name, "checksum mismatch (stored " + hex32(stored) + ", computed " + hex32(computed) +
                      "): the file is corrupt");
-  if (expected_run_id && *expected_run_id != s.run_id)
-    refuse(name, "snapshot belongs to run " + hex64(s.run_id) + ", expected run " +
-                     hex64(*expected_run_id));
+  check_run_id(h, expected_run_id, name);
 
   r.array(s.centre, n);
   r.array(s.rotation, n);

@@ -243,3 +243,37 @@ TEST(SnapshotIo, BiaxialSizedSnapshotRoundTripsQuickly) {
             << std::chrono::duration<double, std::milli>(t3 - t2).count() << " ms\n";
   EXPECT_LT(write_ms, 2000.0); // a loose guard against pathologies, not a benchmark
 }
+
+TEST_F(SnapshotFile, HeaderAloneIsReadAndChecked) {
+  const auto h = read_snapshot_header(path, snap.run_id);
+  EXPECT_EQ(h.format_version, 1u);
+  EXPECT_EQ(h.run_id, snap.run_id);
+  EXPECT_EQ(h.step, snap.step);
+  EXPECT_EQ(h.time, snap.time);
+  EXPECT_EQ(h.grain_count, 3u);
+  EXPECT_EQ(h.vertex_count, 12u);
+  EXPECT_EQ(h.contact_count, 4u);
+  EXPECT_EQ(h.wall_position[1], 3.0);
+  EXPECT_EQ(h.file_bytes, image.size());
+  expect_runtime_error([&] { read_snapshot_header(path, 1); }, {path, "belongs to run"});
+  rewrite(image.substr(0, image.size() - 1));
+  expect_runtime_error([&] { read_snapshot_header(path); }, {path, "truncated"});
+  rewrite(image.substr(0, 40));
+  expect_runtime_error([&] { read_snapshot_header(path); }, {path, "truncated", "has 40 bytes"});
+  rewrite("");
+  expect_runtime_error([&] { read_snapshot_header(path); }, {path, "bad magic"});
+}
+
+TEST_F(SnapshotFile, CorruptCountsInTheHeaderAreRefused) {
+  auto bad = image;
+  const std::uint64_t huge = 1ull << 40;
+  std::memcpy(&bad[40], &huge, 8); // grain count
+  rewrite(bad);
+  expect_runtime_error([&] { read_snapshot(path); },
+                       {path, "counts inconsistent", "header says 1099511627776 grains"});
+  bad = image;
+  const std::uint64_t one_more = snap.contacts.size() + 1;
+  std::memcpy(&bad[56], &one_more, 8); // contact count
+  rewrite(bad);
+  expect_runtime_error([&] { read_snapshot(path); }, {path, "truncated", "5 contacts"});
+}

@@ -65,6 +65,23 @@ void write_snapshot(const std::string& path, const ContactNetworkSnapshot& s);
 ContactNetworkSnapshot read_snapshot(const std::string& path,
                                      std::optional<std::uint64_t> expected_run_id = {});
 
+/// The header of a snapshot file: what a listing of many snapshots needs, without the arrays.
+struct SnapshotHeader {
+  std::uint32_t format_version = 0;
+  std::uint64_t run_id = 0;
+  std::int64_t step = 0;
+  double time = 0; ///< [s]
+  std::uint64_t grain_count = 0, vertex_count = 0, contact_count = 0;
+  double wall_position[4] = {0, 0, 0, 0}; ///< x left, x right, y bottom, y top [m]
+  std::uint64_t file_bytes = 0;           ///< size of the file the counts imply
+};
+
+/// Reads only the header (96 bytes) and checks magic, version, the counts and the file size
+/// (so truncation is reported), but not the checksum or the arrays: use read_snapshot for the
+/// data. Throws std::runtime_error naming the file, with the messages of read_snapshot.
+SnapshotHeader read_snapshot_header(const std::string& path,
+                                    std::optional<std::uint64_t> expected_run_id = {});
+
 /// The file image of `s` (what write_snapshot writes). Throws if `s` is inconsistent.
 std::string encode_snapshot(const ContactNetworkSnapshot& s);
 
