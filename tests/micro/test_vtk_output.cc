@@ -159,8 +159,7 @@ TEST(PvdCollection, WritesReadsAndDropsEntries) {
   pvd.add(0.0, "grains_000000.vtu");
   pvd.write(path);
   pvd.add(0.1, "grains_000100.vtu");
-  pvd.add(1.0 / 3.0, "odd \"name\" & <more>.vtu", 1);
-  pvd.write(path);
+  pvd.add_and_write(1.0 / 3.0, "odd \"name\" & <more>.vtu", path, 1);
   EXPECT_EQ(dir.entry_count(), 1u);
   const std::string text = read_all(path);
   EXPECT_EQ(text.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\"", 0), 0u);

@@ -46,6 +46,13 @@ public:
   /// Writes the collection atomically. Throws std::runtime_error naming the path on failure.
   void write(const std::string& path) const;
 
+  /// add() then write(pvd_path): the usual call after each snapshot.
+  void add_and_write(double time, const std::string& relative_file, const std::string& pvd_path,
+                     int part = 0) {
+    add(time, relative_file, part);
+    write(pvd_path);
+  }
+
   /// The XML that write() writes.
   std::string xml() const;
 
