@@ -22,6 +22,18 @@ find_package(CGAL REQUIRED)
 
 if(COSMIC_WITH_DEALII)
   find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR} /usr/share/cmake/deal.II)
+  # deal.II's imported target carries no include directories or flags; collect them once in an
+  # interface target (deal_ii_setup_target uses the plain target_link_libraries signature, which
+  # cannot be mixed with the keyword one used everywhere here). Always the Release library.
+  if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+    include(${DEAL_II_TARGET_CONFIG})
+  endif()
+  add_library(cosmic_dealii INTERFACE)
+  target_include_directories(cosmic_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
+  target_link_libraries(cosmic_dealii INTERFACE ${DEAL_II_TARGET_RELEASE})
+  separate_arguments(_cosmic_dealii_flags UNIX_COMMAND "${DEAL_II_CXX_FLAGS_RELEASE}")
+  target_compile_options(cosmic_dealii INTERFACE ${_cosmic_dealii_flags})
+  add_library(cosmic::dealii ALIAS cosmic_dealii)
 endif()
 
 # Warnings for our own targets only.

@@ -8,6 +8,7 @@ add_executable(test_micro
   micro/test_contact.cc
   micro/test_sample.cc
   micro/test_overlap_paths.cc
+  micro/test_biaxial.cc
   micro/test_packing.cc
   micro/test_overlap.cc
   micro/test_atomic_file.cc
@@ -15,7 +16,9 @@ add_executable(test_micro
   micro/test_vtk_output.cc
 )
 target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::CGAL)
-gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60)
+# Passive OpenMP waiting: ctest -j runs tests side by side, and spinning threads that share a
+# core with another test slow both down by large factors.
+gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 add_subdirectory(scripts)
 

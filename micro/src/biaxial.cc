@@ -23,6 +23,7 @@ std::string BiaxialParameters::fingerprint() const {
      << " cp=" << consolidation_pressure_tolerance << " cmax=" << consolidation_max_steps
      << " integrator=" << static_cast<int>(integrator) << " dt=" << time_step
      << " dtf=" << time_step_fraction << " skin=" << skin << " gain=" << servo_gain
+     << " integral=" << servo_integral_steps
      << " maxov=" << max_overlap_ratio;
   return os.str();
 }
@@ -72,6 +73,7 @@ BiaxialTest::BiaxialTest(const BiaxialParameters& p) : params_(p) {
     w.pressure = p.pressure;
   }
   walls.servo.gain = p.servo_gain;
+  walls.servo.integral_steps = p.servo_integral_steps;
   const double rate = p.consolidation_inertial_number / (d_mean_ * std::sqrt(p.density / p.pressure));
   walls.servo.max_speed = rate * pp.height;
   W0_ = walls.width();

@@ -105,6 +105,7 @@ void Runner::prepare_folder() {
       for (const char* r : results)
         fs::remove(dir_ / r);
       fs::remove(dir_ / "contacts.pvd");
+      fs::remove(dir_ / "parameters.prm");
       fs::remove_all(dir_ / "vtu");
       fs::remove_all(dir_ / "snapshots");
     }
@@ -246,6 +247,8 @@ RunStatus Runner::run() {
     load_checkpoint();
   else
     prepare_folder();
+  if (!opt_.parameters_text.empty())
+    write_file_atomically((dir_ / "parameters.prm").string(), opt_.parameters_text);
   const BiaxialParameters& p = test_.parameters();
   const Sample& s = test_.sample();
   log_ << "biaxial test: " << s.size() << " grains, mean diameter " << test_.mean_diameter()

@@ -40,12 +40,11 @@ int clip(const ClipVertex* in, const double* s, int n, int line_label, ClipVerte
 int clip_polygons(const ConvexShape& p, const ConvexShape& q, ClipVertex* buf_a, ClipVertex* buf_b,
                   ClipVertex*& result) {
   double s[max_clip_vertices];
-  int cutting[max_polygon_vertices];
+  int cutting[max_polygon_vertices], outside[max_polygon_vertices];
   int n_cutting = 0;
   // Separating-axis pass over q's edges. p's bounding circle settles most edges with one dot
   // product: entirely inside the edge's half-plane (skip it) or entirely outside (separated).
-  // The rest are tested vertex by vertex; the lines that cut p (small overlaps: usually one or
-  // two) are kept for clipping.
+  // The rest are tested vertex by vertex; the lines that cut p are kept for clipping.
   for (int k = 0; k < q.n; ++k) {
     const Vec2& a = q.v[k];
     const Vec2& nk = q.normal[k];
@@ -54,16 +53,23 @@ int clip_polygons(const ConvexShape& p, const ConvexShape& q, ClipVertex* buf_a,
       continue;
     if (dc > p.radius)
       return 0;
-    bool any_in = false, any_out = false;
-    for (int i = 0; i < p.n; ++i) {
-      const double d = (p.v[i] - a).dot(nk);
-      any_in |= d <= 0.0;
-      any_out |= d > 0.0;
-    }
-    if (!any_in)
+    int out = 0;
+    for (int i = 0; i < p.n; ++i)
+      out += (p.v[i] - a).dot(nk) > 0.0;
+    if (out == p.n)
       return 0; // p entirely outside this edge: separated
-    if (any_out)
-      cutting[n_cutting++] = k;
+    if (out > 0) {
+      // Keep the lines sorted by how much of p they cut away: clipping by the deepest cut
+      // first leaves a small polygon (the overlap sliver) for the others.
+      int c = n_cutting++;
+      while (c > 0 && outside[c - 1] < out) {
+        cutting[c] = cutting[c - 1];
+        outside[c] = outside[c - 1];
+        --c;
+      }
+      cutting[c] = k;
+      outside[c] = out;
+    }
   }
   for (int i = 0; i < p.n; ++i)
     buf_a[i] = {p.v[i], i, false};
@@ -74,8 +80,13 @@ int clip_polygons(const ConvexShape& p, const ConvexShape& q, ClipVertex* buf_a,
     const int k = cutting[c];
     const Vec2& a = q.v[k];
     const Vec2& nk = q.normal[k];
-    for (int i = 0; i < n; ++i)
+    bool any_out = false;
+    for (int i = 0; i < n; ++i) {
       s[i] = (cur[i].x - a).dot(nk);
+      any_out |= s[i] > 0.0;
+    }
+    if (!any_out)
+      continue; // an earlier cut already removed what this line would
     n = clip(cur, s, n, -(k + 1), nxt);
     std::swap(cur, nxt);
   }

@@ -19,6 +19,13 @@
 namespace cosmic::micro {
 
 struct BiaxialParameters {
+  static ContactParameters default_contact() {
+    ContactParameters c;
+    c.normal.stiffness = 1e8;
+    c.normal.damping_ratio = 0.3;
+    return c;
+  }
+
   // specimen
   double width = 0.04;          ///< initial box width W [m]
   double height_to_width = 2.0; ///< H / W [-]
@@ -27,7 +34,7 @@ struct BiaxialParameters {
   std::uint64_t seed = 1;       ///< random seed of the packing
   double density = 2650;        ///< grain density [kg/m^3]
   // contact law and loading
-  ContactParameters contact;      ///< E etc. (E is set from stiffness_to_pressure if > 0)
+  ContactParameters contact = default_contact(); ///< E = 1e8 Pa (E/p = 1000), zeta = 0.3
   double pressure = 1e5;          ///< confining pressure p [Pa]
   double inertial_number = 2.5e-4;  ///< I = eps_rate d sqrt(rho/p) of the compression [-]
   double final_strain = 0.10;     ///< axial compression to reach, |eps22| [-]
@@ -40,10 +47,11 @@ struct BiaxialParameters {
   // numerics
   IntegratorType integrator = IntegratorType::gear5;
   double time_step = 0;           ///< dt [s]; 0: time_step_fraction * stability bound
-  double time_step_fraction = 0.5; ///< of the bound 0.1 pi sqrt(m_min / E), when dt = 0
+  double time_step_fraction = 0.25; ///< of the bound 0.1 pi sqrt(m_min / E), when dt = 0
   double skin = 0.1;              ///< neighbour-list skin in mean grain diameters [-]
-  int threads = 1;
-  double servo_gain = 0.02;       ///< side-wall servo: fraction of the force error removed per step
+  int threads = 2;
+  double servo_gain = 0.02;       ///< pressure-wall servo: proportional gain (walls.h)
+  double servo_integral_steps = 200; ///< pressure-wall servo: integral time in steps (walls.h)
   double max_overlap_ratio = 0.2; ///< blow-up limit: overlap area / smaller grain area
 
   /// Physics and numerics that determine the results, as text (excludes threads and I/O).

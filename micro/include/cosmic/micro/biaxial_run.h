@@ -10,6 +10,7 @@
 ///   grains.pvd, contacts.pvd   ParaView collections of vtu/grains_NNNN.vtu, vtu/contacts_NNNN.vtu
 ///   snapshots/snapshot_NNNN.bin   binary contact networks (docs/snapshot-format.md)
 ///   checkpoint.bin       the whole state, for --restart
+///   parameters.prm       the input of the run
 /// Snapshot NNNN is taken at |eps22| = NNNN * snapshot_strain_interval (0000: consolidated).
 /// Every file is written atomically (temp + rename): a crash never leaves a truncated file.
 
@@ -34,6 +35,7 @@ struct BiaxialRunOptions {
   /// Polled every step; when it becomes non-zero, a checkpoint is written and the run returns.
   const volatile std::sig_atomic_t* stop_flag = nullptr;
   std::ostream* log = nullptr; ///< progress and messages (std::cout if null)
+  std::string parameters_text; ///< written to parameters.prm in the folder (if not empty)
 };
 
 /// Exit status of run_biaxial.

@@ -34,7 +34,7 @@ struct Wall {
 /// learns that speed and removes the lag.
 struct ServoParameters {
   double gain = 0.02;           ///< [-]; above ~0.1 the contact dampers make the loop unstable
-  double integral_steps = 500;  ///< integral time in steps [-]; 0 switches the integral off
+  double integral_steps = 200;  ///< integral time in steps [-]; 0 switches the integral off
   double max_speed = 0.0;       ///< [m/s]; must be set > 0 for pressure control
 };
 
