@@ -25,3 +25,7 @@ add_subdirectory(scripts)
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
   add_subdirectory(macro)
 endif()
+
+if(COSMIC_WITH_DEALII)
+  add_subdirectory(apps)
+endif()

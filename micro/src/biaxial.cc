@@ -54,13 +54,7 @@ BiaxialTest::BiaxialTest(const BiaxialParameters& p) : params_(p) {
   d_mean_ = sample_.mean_equal_area_diameter();
 
   const double bound = sample_.time_step_bound();
-  double dt = p.time_step > 0 ? p.time_step : p.time_step_fraction * bound;
-  if (dt > bound) {
-    std::ostringstream os;
-    os << "time step " << dt << " s is above the stability bound 0.1*pi*sqrt(m_min/E) = " << bound
-       << " s";
-    throw std::invalid_argument(os.str());
-  }
+  const double dt = p.time_step > 0 ? p.time_step : p.time_step_fraction * bound;
   sample_.parameters().time_step = dt;
   sample_.parameters().skin = p.skin * d_mean_;
   Walls& walls = sample_.walls();
@@ -79,6 +73,16 @@ BiaxialTest::BiaxialTest(const BiaxialParameters& p) : params_(p) {
   W0_ = walls.width();
   H0_ = walls.height();
   sample_.evaluate_forces();
+}
+
+void BiaxialTest::check() const {
+  const double dt = sample_.parameters().time_step, bound = sample_.time_step_bound();
+  if (dt > bound) {
+    std::ostringstream os;
+    os << "time step " << dt << " s is above the stability bound 0.1*pi*sqrt(m_min/E) = " << bound
+       << " s";
+    throw std::invalid_argument(os.str());
+  }
 }
 
 double BiaxialTest::compression_strain_rate() const {

@@ -243,6 +243,7 @@ void Runner::summary() {
 }
 
 RunStatus Runner::run() {
+  test_.check();
   if (opt_.restart)
     load_checkpoint();
   else

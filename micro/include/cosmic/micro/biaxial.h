@@ -76,6 +76,9 @@ public:
 
   /// Builds the packing and the sample (throws std::invalid_argument on bad parameters).
   explicit BiaxialTest(const BiaxialParameters& p);
+  /// Throws std::invalid_argument if the time step exceeds the stability bound (run_biaxial
+  /// calls it; an app may check first to name its own input entry).
+  void check() const;
 
   /// Advances one time step, switching stages when their criteria are met.
   void advance();

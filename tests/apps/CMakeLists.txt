@@ -1,0 +1,42 @@
+# Whole-app tests: bad input is refused with a message naming the entry and a non-zero exit;
+# a tiny run finishes and restarts.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
+set(work ${CMAKE_CURRENT_BINARY_DIR})
+
+function(bad_prm name text status)
+  file(WRITE ${work}/${name}.prm "${ARGN}\n")
+  add_test(NAME app.dem_biaxial.refuses.${name}
+           COMMAND ${expect} "${text}" ${status} $<TARGET_FILE:dem_biaxial> ${work}/${name}.prm
+           WORKING_DIRECTORY ${work})
+endfunction()
+
+bad_prm(negative_stiffness "Contact/Normal stiffness" 1
+        "subsection Contact\n set Normal stiffness = -1e8\nend")
+bad_prm(zero_grains "Specimen/Number of grains" 1
+        "subsection Specimen\n set Number of grains = 0\nend")
+bad_prm(time_step_above_bound "Numerics/Time step" 1
+        "subsection Numerics\n set Time step = 1e-4\nend")
+bad_prm(low_stiffness_ratio "E / p" 1
+        "subsection Contact\n set Normal stiffness = 1e7\nend")
+bad_prm(disorder_out_of_range "Specimen/Disorder" 1
+        "subsection Specimen\n set Disorder = 1.5\nend")
+bad_prm(unknown_entry "No such entry" 1
+        "subsection Specimen\n set No such entry = 3\nend")
+bad_prm(not_a_number "Width" 1
+        "subsection Specimen\n set Width = wide\nend")
+add_test(NAME app.dem_biaxial.refuses.missing_file
+         COMMAND ${expect} "cannot open" 1 $<TARGET_FILE:dem_biaxial> ${work}/does_not_exist.prm)
+add_test(NAME app.dem_biaxial.refuses.bad_option
+         COMMAND ${expect} "--threads" 1 $<TARGET_FILE:dem_biaxial> --threads zero)
+
+# A numerical blow-up stops the run with exit status 3, naming step and grain.
+file(WRITE ${work}/blowup.prm "subsection Specimen\n set Number of grains = 60\n set Width = 0.006\nend\nsubsection Numerics\n set Maximum overlap ratio = 1e-5\nend\nsubsection Output\n set Directory = ${work}/out_blowup\nend\n")
+add_test(NAME app.dem_biaxial.blow_up_is_reported
+         COMMAND ${expect} "BLOW-UP" 3 $<TARGET_FILE:dem_biaxial> ${work}/blowup.prm --overwrite)
+
+# A tiny complete run: exit 0 and the response table is there.
+file(WRITE ${work}/tiny.prm "subsection Specimen\n set Number of grains = 60\n set Width = 0.006\nend\nsubsection Loading\n set Final axial strain = 0.003\n set Inertial number = 1e-3\nend\nsubsection Output\n set Directory = ${work}/out_tiny\n set Snapshot strain interval = 0.001\nend\n")
+add_test(NAME app.dem_biaxial.tiny_run
+         COMMAND $<TARGET_FILE:dem_biaxial> ${work}/tiny.prm --overwrite --threads 1)
+set_tests_properties(app.dem_biaxial.tiny_run PROPERTIES
+                     PASS_REGULAR_EXPRESSION "finished at step")
