@@ -1,4 +1,7 @@
 # apps: thin executables that read a .prm and wire the layers together.
+if(COSMIC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
 if(COSMIC_WITH_DEALII)
   add_subdirectory(dem)
 endif()

@@ -1,0 +1,5 @@
+# Benchmarks (Google Benchmark): run them by hand on a quiet machine; figures go to
+# docs/performance.md together with the command.
+find_package(benchmark REQUIRED)
+add_executable(bench_dem bench_dem.cc)
+target_link_libraries(bench_dem PRIVATE cosmic::micro benchmark::benchmark cosmic::warnings)
