@@ -5,10 +5,9 @@
 //
 // The packing is the default biaxial specimen after 3000 steps of consolidation: every grain
 // is in contact with its Voronoi neighbours (mean coordination ~5.8), as during the test.
+#include <benchmark/benchmark.h>
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/overlap.h>
-
-#include <benchmark/benchmark.h>
 
 namespace {
 
@@ -33,8 +32,8 @@ void BM_DemStep(benchmark::State& state) {
   s.run(20); // warm the caches and the thread pool
   for (auto _ : state)
     s.step();
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(s.size()), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(s.size()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["grains"] = s.size();
   state.counters["contacts"] = s.diagnostics().grain_contacts + s.diagnostics().wall_contacts;
 }

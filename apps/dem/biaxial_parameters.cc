@@ -1,7 +1,6 @@
 #include "biaxial_parameters.h"
 
 #include <deal.II/base/patterns.h>
-
 #include <fstream>
 #include <sstream>
 
@@ -53,8 +52,9 @@ void declare_biaxial_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Loading");
-  prm.declare_entry("Confining pressure", num(d.pressure), Patterns::Double(),
-                    "Pressure p on the side walls (and on all walls during consolidation) [Pa], > 0.");
+  prm.declare_entry(
+      "Confining pressure", num(d.pressure), Patterns::Double(),
+      "Pressure p on the side walls (and on all walls during consolidation) [Pa], > 0.");
   prm.declare_entry("Inertial number", num(d.inertial_number), Patterns::Double(),
                     "I = eps_rate d sqrt(rho / p) of the compression, 0 < I <= 1e-3 [-]: sets the "
                     "platen speed.");
@@ -97,8 +97,9 @@ void declare_biaxial_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Output");
-  prm.declare_entry("Directory", r.output_directory, Patterns::Anything(),
-                    "Output folder; a folder holding results is not overwritten (see --overwrite).");
+  prm.declare_entry(
+      "Directory", r.output_directory, Patterns::Anything(),
+      "Output folder; a folder holding results is not overwritten (see --overwrite).");
   prm.declare_entry("Response interval", std::to_string(r.response_interval), Patterns::Integer(),
                     "Steps between rows of response.csv, >= 1.");
   prm.declare_entry("Snapshot strain interval", num(r.snapshot_strain_interval), Patterns::Double(),
@@ -202,7 +203,7 @@ void parse_biaxial_parameters(ParameterHandler& prm, micro::BiaxialParameters& p
   {
     Reader r(prm, "Numerics");
     p.integrator = r.prm().get("Integrator") == "verlet" ? micro::IntegratorType::verlet
-                                                          : micro::IntegratorType::gear5;
+                                                         : micro::IntegratorType::gear5;
     p.time_step = r.non_negative("Time step");
     p.time_step_fraction = r.in_range("Time step fraction", 0, 1, true, false);
     p.skin = r.positive("Neighbour skin");
@@ -231,9 +232,8 @@ void check_biaxial_test(const micro::BiaxialTest& test) {
   if (dt > bound) {
     std::ostringstream os;
     os << dt << " s is above the stability bound 0.1 pi sqrt(m_min / E) = " << bound
-       << " s of this packing (smallest grain mass " << bound * bound /
-                                                           (0.01 * M_PI * M_PI) *
-                                                           test.parameters().contact.normal.stiffness
+       << " s of this packing (smallest grain mass "
+       << bound * bound / (0.01 * M_PI * M_PI) * test.parameters().contact.normal.stiffness
        << " kg/m); use at most " << bound << " s, or 0 for the automatic choice";
     throw InputError("Numerics/Time step", os.str());
   }

@@ -6,9 +6,7 @@
 
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/biaxial_run.h>
-
 #include <deal.II/base/parameter_handler.h>
-
 #include <stdexcept>
 #include <string>
 

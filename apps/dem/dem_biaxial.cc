@@ -17,7 +17,9 @@ namespace {
 
 volatile std::sig_atomic_t stop_signal = 0;
 
-extern "C" void on_signal(int sig) { stop_signal = sig; }
+extern "C" void on_signal(int sig) {
+  stop_signal = sig;
+}
 
 int usage(const char* argv0) {
   std::cerr << "usage: " << argv0
@@ -52,8 +54,9 @@ int main(int argc, char** argv) {
         } catch (...) {
         }
         if (used != v.size() || n < (arg == "--threads" ? 1 : 0)) {
-          std::cerr << "error: " << arg << " needs a " << (arg == "--threads" ? "positive" : "non-negative")
-                    << " integer, got '" << v << "'\n";
+          std::cerr << "error: " << arg << " needs a "
+                    << (arg == "--threads" ? "positive" : "non-negative") << " integer, got '" << v
+                    << "'\n";
           return 1;
         }
         if (arg == "--threads")

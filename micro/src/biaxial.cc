@@ -1,8 +1,7 @@
+#include <cmath>
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/packing.h>
-
-#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
@@ -23,8 +22,7 @@ std::string BiaxialParameters::fingerprint() const {
      << " cp=" << consolidation_pressure_tolerance << " cmax=" << consolidation_max_steps
      << " integrator=" << static_cast<int>(integrator) << " dt=" << time_step
      << " dtf=" << time_step_fraction << " skin=" << skin << " gain=" << servo_gain
-     << " integral=" << servo_integral_steps
-     << " maxov=" << max_overlap_ratio;
+     << " integral=" << servo_integral_steps << " maxov=" << max_overlap_ratio;
   return os.str();
 }
 
@@ -68,7 +66,8 @@ BiaxialTest::BiaxialTest(const BiaxialParameters& p) : params_(p) {
   }
   walls.servo.gain = p.servo_gain;
   walls.servo.integral_steps = p.servo_integral_steps;
-  const double rate = p.consolidation_inertial_number / (d_mean_ * std::sqrt(p.density / p.pressure));
+  const double rate =
+      p.consolidation_inertial_number / (d_mean_ * std::sqrt(p.density / p.pressure));
   walls.servo.max_speed = rate * pp.height;
   W0_ = walls.width();
   H0_ = walls.height();
@@ -94,12 +93,13 @@ bool BiaxialTest::consolidated() const {
   const Walls& w = sample_.walls();
   if (d.unbalanced_force_ratio > params_.consolidation_unbalanced_force)
     return false;
-  if (d.kinetic_energy > params_.consolidation_kinetic_energy * params_.pressure * w.width() *
-                             w.height())
+  if (d.kinetic_energy >
+      params_.consolidation_kinetic_energy * params_.pressure * w.width() * w.height())
     return false;
   for (int k = 0; k < 4; ++k) {
     const double p = w.normal_force(k) / w.loaded_length(k);
-    if (std::abs(p - params_.pressure) > params_.consolidation_pressure_tolerance * params_.pressure)
+    if (std::abs(p - params_.pressure) >
+        params_.consolidation_pressure_tolerance * params_.pressure)
       return false;
   }
   return true;
@@ -134,7 +134,8 @@ void BiaxialTest::advance() {
       std::ostringstream os;
       os << "consolidation did not converge in " << params_.consolidation_max_steps
          << " steps (unbalanced force ratio " << d.unbalanced_force_ratio << ", kinetic energy "
-         << d.kinetic_energy << " J/m); raise 'Consolidation/Maximum steps' or relax its tolerances";
+         << d.kinetic_energy
+         << " J/m); raise 'Consolidation/Maximum steps' or relax its tolerances";
       throw std::runtime_error(os.str());
     }
   } else if (stage_ == Stage::compression) {
@@ -196,9 +197,9 @@ void BiaxialTest::load(std::istream& is) {
   std::vector<char> fp;
   get(is, fp, "parameters");
   if (std::string(fp.begin(), fp.end()) != params_.fingerprint())
-    throw std::runtime_error("the checkpoint was written with different parameters:\n  checkpoint: " +
-                             std::string(fp.begin(), fp.end()) +
-                             "\n  this input: " + params_.fingerprint());
+    throw std::runtime_error(
+        "the checkpoint was written with different parameters:\n  checkpoint: " +
+        std::string(fp.begin(), fp.end()) + "\n  this input: " + params_.fingerprint());
   get(is, stage_, "stage");
   get(is, d_mean_, "mean diameter");
   get(is, W0_, "reference box");

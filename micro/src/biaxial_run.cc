@@ -1,11 +1,10 @@
+#include <chrono>
+#include <cmath>
 #include <cosmic/micro/atomic_file.h>
 #include <cosmic/micro/biaxial_run.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cosmic/micro/vtk_output.h>
-
-#include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -177,8 +176,8 @@ void Runner::write_snapshot(int index) {
 }
 
 void Runner::record_row() {
-  auto& rows = test_.stage() == BiaxialTest::Stage::consolidation ? consolidation_rows_
-                                                                   : compression_rows_;
+  auto& rows =
+      test_.stage() == BiaxialTest::Stage::consolidation ? consolidation_rows_ : compression_rows_;
   const BiaxialResponse r = test_.response();
   if (rows.empty() || rows.back().step != r.step)
     rows.push_back(r);
@@ -204,14 +203,13 @@ void Runner::progress(bool force) {
   } else {
     const double strain = -r.eps22;
     const double done = strain - strain_at_start_;
-    const double left = (test_.parameters().final_strain - strain) / std::max(done, 1e-12) *
-                        elapsed;
+    const double left =
+        (test_.parameters().final_strain - strain) / std::max(done, 1e-12) * elapsed;
     std::snprintf(line, sizeof line,
                   "compression    step %9lld  eps22 %6.3f %%  T22 %8.1f kPa  T11 %7.1f kPa  "
                   "%6.0f steps/s  elapsed %s  left ~%s",
                   static_cast<long long>(r.step), 100 * r.eps22, r.T22 / 1e3, r.T11 / 1e3, rate,
-                  format_duration(elapsed).c_str(),
-                  done > 0 ? format_duration(left).c_str() : "?");
+                  format_duration(elapsed).c_str(), done > 0 ? format_duration(left).c_str() : "?");
   }
   log_ << line << std::endl;
   write_tables();
@@ -221,11 +219,10 @@ void Runner::report_consolidated() {
   const BiaxialResponse r = test_.response();
   const Walls& w = test_.sample().walls();
   log_ << "consolidated after " << r.step << " steps: box " << w.width() << " m x " << w.height()
-       << " m, T11 = " << r.T11 / 1e3 << " kPa, T22 = " << r.T22 / 1e3
-       << " kPa, coordination " << r.coordination << ", unbalanced force ratio "
-       << r.unbalanced_force << '\n'
-       << "compression: strain rate " << test_.compression_strain_rate() << " 1/s to |eps22| = "
-       << test_.parameters().final_strain << '\n';
+       << " m, T11 = " << r.T11 / 1e3 << " kPa, T22 = " << r.T22 / 1e3 << " kPa, coordination "
+       << r.coordination << ", unbalanced force ratio " << r.unbalanced_force << '\n'
+       << "compression: strain rate " << test_.compression_strain_rate()
+       << " 1/s to |eps22| = " << test_.parameters().final_strain << '\n';
   strain_at_start_ = 0;
 }
 
@@ -238,8 +235,8 @@ void Runner::summary() {
     }
   const BiaxialResponse r = test_.response();
   log_ << "finished at step " << r.step << ": eps22 = " << 100 * r.eps22
-       << " %, T22 = " << r.T22 / 1e3 << " kPa; peak |T22| = " << peak / 1e3 << " kPa at |eps22| = "
-       << 100 * peak_strain << " %; results in " << dir_.string() << '\n';
+       << " %, T22 = " << r.T22 / 1e3 << " kPa; peak |T22| = " << peak / 1e3
+       << " kPa at |eps22| = " << 100 * peak_strain << " %; results in " << dir_.string() << '\n';
 }
 
 RunStatus Runner::run() {
@@ -254,8 +251,8 @@ RunStatus Runner::run() {
   const Sample& s = test_.sample();
   log_ << "biaxial test: " << s.size() << " grains, mean diameter " << test_.mean_diameter()
        << " m, dt " << s.parameters().time_step << " s (bound " << s.time_step_bound()
-       << " s), E/p = " << p.contact.normal.stiffness / p.pressure << ", "
-       << s.parameters().threads << " thread(s)\n";
+       << " s), E/p = " << p.contact.normal.stiffness / p.pressure << ", " << s.parameters().threads
+       << " thread(s)\n";
   if (!opt_.restart)
     record_row();
   strain_at_start_ = -test_.response().eps22;
@@ -287,7 +284,8 @@ RunStatus Runner::run() {
       if (test_.stage() != BiaxialTest::Stage::consolidation && interval > 0) {
         const double eps = -test_.response().eps22;
         const int due = static_cast<int>(std::floor(eps / interval + 1e-9));
-        if (due >= static_cast<int>(snapshot_times_.size()) && test_.stage() != BiaxialTest::Stage::done)
+        if (due >= static_cast<int>(snapshot_times_.size()) &&
+            test_.stage() != BiaxialTest::Stage::done)
           write_snapshot(static_cast<int>(snapshot_times_.size()));
       }
       if (opt_.checkpoint_interval > 0 && step % opt_.checkpoint_interval == 0)
@@ -296,13 +294,13 @@ RunStatus Runner::run() {
     }
   } catch (const BlowUp& e) {
     write_tables();
-    log_ << "BLOW-UP: " << e.what() << "\n  step " << e.step << ", grain " << e.grain
-         << "; last checkpoint: "
-         << (last_checkpoint_step_ >= 0
-                 ? (dir_ / "checkpoint.bin").string() + " (step " +
-                       std::to_string(last_checkpoint_step_) + ")"
-                 : std::string("none"))
-         << "\n  (reduce 'Numerics/Time step fraction', the loading rate, or raise the stiffness)\n";
+    log_
+        << "BLOW-UP: " << e.what() << "\n  step " << e.step << ", grain " << e.grain
+        << "; last checkpoint: "
+        << (last_checkpoint_step_ >= 0 ? (dir_ / "checkpoint.bin").string() + " (step " +
+                                             std::to_string(last_checkpoint_step_) + ")"
+                                       : std::string("none"))
+        << "\n  (reduce 'Numerics/Time step fraction', the loading rate, or raise the stiffness)\n";
     return RunStatus::blow_up;
   } catch (...) {
     write_tables();

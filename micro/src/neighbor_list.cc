@@ -1,7 +1,6 @@
-#include <cosmic/micro/neighbor_list.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cosmic/micro/neighbor_list.h>
 
 namespace cosmic::micro {
 

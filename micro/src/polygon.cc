@@ -1,7 +1,6 @@
-#include <cosmic/micro/polygon.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cosmic/micro/polygon.h>
 
 namespace cosmic::micro {
 
@@ -43,7 +42,9 @@ double polar_moment_about_centroid(PolygonView p) {
   return j12 / 12.0 - area * c.squaredNorm();
 }
 
-double equal_area_radius(PolygonView p) { return std::sqrt(std::abs(signed_area(p)) / M_PI); }
+double equal_area_radius(PolygonView p) {
+  return std::sqrt(std::abs(signed_area(p)) / M_PI);
+}
 
 double circumradius(PolygonView p, const Vec2& c) {
   double r2 = 0.0;

@@ -1,8 +1,7 @@
-#include <cosmic/micro/overlap.h>
-#include <cosmic/micro/sample.h>
-
 #include <algorithm>
 #include <cmath>
+#include <cosmic/micro/overlap.h>
+#include <cosmic/micro/sample.h>
 #include <sstream>
 
 namespace cosmic::micro {
@@ -57,7 +56,9 @@ Vec2 Sample::velocity(int g) const {
   return {dofs_.r[1][3 * g] / dt, dofs_.r[1][3 * g + 1] / dt};
 }
 
-double Sample::angular_velocity(int g) const { return dofs_.r[1][3 * g + 2] / params_.time_step; }
+double Sample::angular_velocity(int g) const {
+  return dofs_.r[1][3 * g + 2] / params_.time_step;
+}
 
 void Sample::prescribe_motion(int g, const Vec2& v, double omega) {
   set_velocity(g, v, omega);
@@ -130,8 +131,8 @@ void Sample::compute_forces(bool update_history) {
       const int j = pair.j;
       const Vec2& xj = centre_[j];
       const double rr = bounding_radius_[i] + bounding_radius_[j];
-      touching = (xj - xi).squaredNorm() < rr * rr &&
-                 convex_overlap(shape(i), shape(j), xj - xi, ov);
+      touching =
+          (xj - xi).squaredNorm() < rr * rr && convex_overlap(shape(i), shape(j), xj - xi, ov);
       if (touching) {
         const Vec2 vi = velocity(i) + angular_velocity(i) * perp(ov.centroid - xi);
         const Vec2 vj = velocity(j) + angular_velocity(j) * perp(ov.centroid - xj);
@@ -315,9 +316,9 @@ Diagnostics Sample::diagnostics() const {
     }
   const int contacts = d.grain_contacts + d.wall_contacts;
   d.mean_coordination = size() > 0 ? 2.0 * d.grain_contacts / size() : 0.0;
-  d.unbalanced_force_ratio =
-      (contacts > 0 && free > 0 && sum_contact > 0) ? (sum_net / free) / (sum_contact / contacts)
-                                                    : 0.0;
+  d.unbalanced_force_ratio = (contacts > 0 && free > 0 && sum_contact > 0)
+                                 ? (sum_net / free) / (sum_contact / contacts)
+                                 : 0.0;
   return d;
 }
 

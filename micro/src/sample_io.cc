@@ -3,7 +3,6 @@
 // the servo of the next step and the diagnostics read them.
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/sample.h>
-
 #include <cstring>
 
 namespace cosmic::micro {

@@ -1,6 +1,5 @@
-#include <cosmic/micro/walls.h>
-
 #include <algorithm>
+#include <cosmic/micro/walls.h>
 
 namespace cosmic::micro {
 

@@ -1,8 +1,7 @@
 #pragma once
 // Small shape factories shared by the micro tests.
-#include <cosmic/micro/conventions.h>
-
 #include <cmath>
+#include <cosmic/micro/conventions.h>
 #include <random>
 #include <vector>
 

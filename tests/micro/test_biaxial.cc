@@ -3,11 +3,9 @@
 // a checkpoint and restarted writes the same results as an uninterrupted one.
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/biaxial_run.h>
-
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+#include <gtest/gtest.h>
 #include <sstream>
 
 using namespace cosmic::micro;
@@ -158,9 +156,9 @@ TEST(BiaxialRun, RestartWritesTheSameResultsAsAnUninterruptedRun) {
     ASSERT_EQ(run_biaxial(t, o2), RunStatus::finished);
   }
   const fs::path a = o.output_directory, b = o2.output_directory;
-  for (const char* f : {"response.csv", "consolidation.csv", "grains.pvd",
-                        "snapshots/snapshot_0000.bin", "snapshots/snapshot_0003.bin",
-                        "vtu/grains_0002.vtu"}) {
+  for (const char* f :
+       {"response.csv", "consolidation.csv", "grains.pvd", "snapshots/snapshot_0000.bin",
+        "snapshots/snapshot_0003.bin", "vtu/grains_0002.vtu"}) {
     ASSERT_TRUE(fs::exists(a / f)) << f;
     EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs after restart";
   }

@@ -3,9 +3,7 @@
 #include "shapes.h"
 
 #include <cosmic/micro/sample.h>
-
 #include <gtest/gtest.h>
-
 #include <random>
 
 using namespace cosmic::micro;
@@ -142,7 +140,8 @@ TEST(Contact, UndampedCollisionConservesEnergy) {
     EXPECT_LT(r.max_energy_drift, 1e-3);
     // Halving the step reduces the drift by the integrator's order (>= 2).
     const CollisionResult r2 = collide(type, 0.0, dt / 2);
-    std::printf("drift %.3e -> %.3e, restitution %.8f\n", r.max_energy_drift, r2.max_energy_drift, r.restitution);
+    std::printf("drift %.3e -> %.3e, restitution %.8f\n", r.max_energy_drift, r2.max_energy_drift,
+                r.restitution);
     EXPECT_LT(r2.max_energy_drift, r.max_energy_drift / 3.5);
   }
 }
@@ -170,7 +169,8 @@ TEST(Contact, KinematicControlReportsTheReaction) {
   EXPECT_NEAR((s.position(0) - x0 - Vec2(0.05 * 500 * dt, 0)).norm(), 0.0, 1e-12);
   EXPECT_NEAR(s.rotation(0), 0.0, 1e-15);
   ASSERT_GT(s.contact_force(1).x(), 0.0);
-  EXPECT_NEAR((s.reaction_force(0) - s.contact_force(1)).norm(), 0.0, 1e-9 * s.contact_force(1).norm());
+  EXPECT_NEAR((s.reaction_force(0) - s.contact_force(1)).norm(), 0.0,
+              1e-9 * s.contact_force(1).norm());
   s.release(0);
   EXPECT_FALSE(s.is_prescribed(0));
 }

@@ -1,9 +1,7 @@
 // Convergence order of the integrators on the harmonic oscillator x'' = -w^2 x.
-#include <cosmic/micro/integrator.h>
-
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <cosmic/micro/integrator.h>
+#include <gtest/gtest.h>
 
 using namespace cosmic::micro;
 

@@ -4,7 +4,6 @@
 
 #include <cosmic/micro/overlap.h>
 #include <cosmic/micro/polygon.h>
-
 #include <gtest/gtest.h>
 
 using namespace cosmic::micro;

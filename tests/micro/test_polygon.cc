@@ -1,5 +1,4 @@
 #include <cosmic/micro/polygon.h>
-
 #include <gtest/gtest.h>
 
 using namespace cosmic::micro;

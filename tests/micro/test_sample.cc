@@ -3,9 +3,7 @@
 #include "shapes.h"
 
 #include <cosmic/micro/sample.h>
-
 #include <gtest/gtest.h>
-
 #include <random>
 #include <sstream>
 
@@ -30,8 +28,8 @@ Sample make_gas(int threads, bool walls = true, bool tangential = true) {
   const double h = 0.1;
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      const int g = s.add_grain(
-          test::random_convex(rng, Vec2((i + 0.5) * h, (j + 0.5) * h), 0.04), 2000.0);
+      const int g =
+          s.add_grain(test::random_convex(rng, Vec2((i + 0.5) * h, (j + 0.5) * h), 0.04), 2000.0);
       s.set_velocity(g, Vec2(0.5 * u(rng), 0.5 * u(rng)), 5.0 * u(rng));
     }
   Walls& w = s.walls();

@@ -11,7 +11,6 @@
 /// T22 = -(F_bottom + F_top)/(2 W).
 
 #include <cosmic/micro/sample.h>
-
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -35,24 +34,24 @@ struct BiaxialParameters {
   double density = 2650;        ///< grain density [kg/m^3]
   // contact law and loading
   ContactParameters contact = default_contact(); ///< E = 1e8 Pa (E/p = 1000), zeta = 0.3
-  double pressure = 1e5;          ///< confining pressure p [Pa]
-  double inertial_number = 2.5e-4;  ///< I = eps_rate d sqrt(rho/p) of the compression [-]
-  double final_strain = 0.10;     ///< axial compression to reach, |eps22| [-]
+  double pressure = 1e5;                         ///< confining pressure p [Pa]
+  double inertial_number = 2.5e-4; ///< I = eps_rate d sqrt(rho/p) of the compression [-]
+  double final_strain = 0.10;      ///< axial compression to reach, |eps22| [-]
   // consolidation
-  double consolidation_inertial_number = 1e-3; ///< bounds the servo speed of consolidation
-  double consolidation_unbalanced_force = 1e-3; ///< stop when the unbalanced force ratio is below
-  double consolidation_kinetic_energy = 1e-7; ///< ... and KE / (p * box area) is below
+  double consolidation_inertial_number = 1e-3;    ///< bounds the servo speed of consolidation
+  double consolidation_unbalanced_force = 1e-3;   ///< stop when the unbalanced force ratio is below
+  double consolidation_kinetic_energy = 1e-7;     ///< ... and KE / (p * box area) is below
   double consolidation_pressure_tolerance = 0.01; ///< ... and every wall is within this of p
   std::int64_t consolidation_max_steps = 200000;
   // numerics
   IntegratorType integrator = IntegratorType::gear5;
-  double time_step = 0;           ///< dt [s]; 0: time_step_fraction * stability bound
+  double time_step = 0;             ///< dt [s]; 0: time_step_fraction * stability bound
   double time_step_fraction = 0.25; ///< of the bound 0.1 pi sqrt(m_min / E), when dt = 0
-  double skin = 0.1;              ///< neighbour-list skin in mean grain diameters [-]
+  double skin = 0.1;                ///< neighbour-list skin in mean grain diameters [-]
   int threads = 2;
-  double servo_gain = 0.02;       ///< pressure-wall servo: proportional gain (walls.h)
+  double servo_gain = 0.02;          ///< pressure-wall servo: proportional gain (walls.h)
   double servo_integral_steps = 200; ///< pressure-wall servo: integral time in steps (walls.h)
-  double max_overlap_ratio = 0.2; ///< blow-up limit: overlap area / smaller grain area
+  double max_overlap_ratio = 0.2;    ///< blow-up limit: overlap area / smaller grain area
 
   /// Physics and numerics that determine the results, as text (excludes threads and I/O).
   std::string fingerprint() const;
@@ -63,7 +62,7 @@ struct BiaxialResponse {
   std::int64_t step = 0;
   double time = 0; ///< since the start of the stage [s]
   double eps11 = 0, eps22 = 0, eps_v = 0;
-  double T11 = 0, T22 = 0; ///< [Pa]
+  double T11 = 0, T22 = 0;   ///< [Pa]
   double kinetic_energy = 0; ///< [J/m]
   double coordination = 0;
   double max_overlap_ratio = 0;
@@ -105,8 +104,8 @@ private:
   Sample sample_;
   Stage stage_ = Stage::consolidation;
   double d_mean_ = 0;
-  double W0_ = 0, H0_ = 0;     ///< box at the start of the current stage
-  double t0_ = 0;              ///< time at the start of the current stage
+  double W0_ = 0, H0_ = 0; ///< box at the start of the current stage
+  double t0_ = 0;          ///< time at the start of the current stage
   std::int64_t stage_start_step_ = 0;
 };
 

@@ -15,7 +15,6 @@
 /// Every file is written atomically (temp + rename): a crash never leaves a truncated file.
 
 #include <cosmic/micro/biaxial.h>
-
 #include <csignal>
 #include <cstdint>
 #include <iosfwd>
@@ -25,12 +24,12 @@ namespace cosmic::micro {
 
 struct BiaxialRunOptions {
   std::string output_directory = "output/dem_biaxial";
-  std::int64_t response_interval = 200;    ///< steps between response rows
-  double snapshot_strain_interval = 0.0025; ///< |eps22| between snapshots
+  std::int64_t response_interval = 200;      ///< steps between response rows
+  double snapshot_strain_interval = 0.0025;  ///< |eps22| between snapshots
   std::int64_t checkpoint_interval = 100000; ///< steps between checkpoints (0: only on stop)
-  double progress_interval = 2.0;           ///< wall-clock seconds between progress lines
-  bool restart = false;   ///< continue from output_directory/checkpoint.bin
-  bool overwrite = false; ///< allow writing into a folder that holds results
+  double progress_interval = 2.0;            ///< wall-clock seconds between progress lines
+  bool restart = false;                      ///< continue from output_directory/checkpoint.bin
+  bool overwrite = false;                    ///< allow writing into a folder that holds results
   std::int64_t max_steps = -1; ///< stop (with a checkpoint) after this many steps of this run
   /// Polled every step; when it becomes non-zero, a checkpoint is written and the run returns.
   const volatile std::sig_atomic_t* stop_flag = nullptr;

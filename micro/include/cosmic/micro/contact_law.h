@@ -12,9 +12,8 @@
 /// Tangential law (optional, off by default): incremental Cundall–Strack spring k_t = ratio * k_n
 /// along t = e3 x n, with the Coulomb limit |f_t| <= mu |f_n|.
 
-#include <cosmic/micro/conventions.h>
-
 #include <cmath>
+#include <cosmic/micro/conventions.h>
 
 namespace cosmic::micro {
 
@@ -29,7 +28,8 @@ struct NormalContactParameters {
   double damping_ratio = 0; ///< zeta [-]
   CharacteristicLength length = CharacteristicLength::harmonic_diameter;
   /// l_c of a grain–wall contact relative to the grain's equal-area radius r: the limit of the
-  /// grain–grain definition for r_j -> infinity (4 r for harmonic_diameter, 2 r for harmonic_radius).
+  /// grain–grain definition for r_j -> infinity (4 r for harmonic_diameter, 2 r for
+  /// harmonic_radius).
   double characteristic_length(double ri, double rj) const {
     const double f = length == CharacteristicLength::harmonic_diameter ? 4.0 : 2.0;
     return f * ri * rj / (ri + rj);
@@ -52,11 +52,11 @@ struct ContactParameters {
 
 /// What the force loop knows about one overlapping contact.
 struct ContactState {
-  double area;         ///< overlap area A [m^2]
-  double chord_length; ///< L [m]
-  double l_c;          ///< characteristic length [m]
-  double m_eff;        ///< reduced mass [kg/m]
-  Vec2 normal;         ///< unit normal from i to j
+  double area;            ///< overlap area A [m^2]
+  double chord_length;    ///< L [m]
+  double l_c;             ///< characteristic length [m]
+  double m_eff;           ///< reduced mass [kg/m]
+  Vec2 normal;            ///< unit normal from i to j
   Vec2 relative_velocity; ///< velocity of j relative to i at the contact point [m/s]
 };
 

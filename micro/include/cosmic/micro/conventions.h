@@ -21,10 +21,14 @@ namespace cosmic::micro {
 using Vec2 = Eigen::Vector2d;
 
 /// Scalar (e3) component of the cross product a x b.
-inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+inline double cross(const Vec2& a, const Vec2& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
 
 /// e3 x a: the vector a turned by +90 degrees.
-inline Vec2 perp(const Vec2& a) { return Vec2(-a.y(), a.x()); }
+inline Vec2 perp(const Vec2& a) {
+  return Vec2(-a.y(), a.x());
+}
 
 /// Rotation of a by the angle whose cosine and sine are c, s.
 inline Vec2 rotate(const Vec2& a, double c, double s) {

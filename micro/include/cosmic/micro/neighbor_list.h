@@ -7,23 +7,22 @@
 /// contact history (the tangential spring), merged across rebuilds.
 
 #include <cosmic/micro/walls.h>
-
 #include <cstdint>
 #include <vector>
 
 namespace cosmic::micro {
 
 struct ContactPair {
-  std::int32_t i;  ///< grain
-  std::int32_t j;  ///< grain (> i), or -1 - w for wall w
-  double spring;   ///< tangential spring elongation: contact history [m]
+  std::int32_t i; ///< grain
+  std::int32_t j; ///< grain (> i), or -1 - w for wall w
+  double spring;  ///< tangential spring elongation: contact history [m]
 };
 
 class NeighborList {
 public:
   double skin = 0; ///< [m]
   std::vector<ContactPair> pairs;
-  std::vector<Vec2> reference_position; ///< centres at the last build
+  std::vector<Vec2> reference_position;   ///< centres at the last build
   std::array<double, 4> reference_wall{}; ///< wall coordinates at the last build
   std::int64_t builds = 0;
 

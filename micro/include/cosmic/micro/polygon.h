@@ -3,7 +3,6 @@
 /// Geometry of one convex polygon: area, centroid, second moment, equal-area radius.
 
 #include <cosmic/micro/conventions.h>
-
 #include <vector>
 
 namespace cosmic::micro {

@@ -16,7 +16,6 @@
 #include <cosmic/micro/polygon.h>
 #include <cosmic/micro/snapshot.h>
 #include <cosmic/micro/walls.h>
-
 #include <cstdint>
 #include <iosfwd>
 #include <stdexcept>
@@ -28,10 +27,10 @@ namespace cosmic::micro {
 struct SampleParameters {
   ContactParameters contact;
   IntegratorType integrator = IntegratorType::gear5;
-  double time_step = 0;          ///< dt [s]
-  double skin = 0;               ///< neighbour-list skin [m]
-  int threads = 1;               ///< OpenMP threads of the force loop (results do not depend on it)
-  bool walls = false;            ///< whether the four box walls exist
+  double time_step = 0; ///< dt [s]
+  double skin = 0;      ///< neighbour-list skin [m]
+  int threads = 1;      ///< OpenMP threads of the force loop (results do not depend on it)
+  bool walls = false;   ///< whether the four box walls exist
   double max_overlap_ratio = 0.2; ///< blow-up: overlap area / smaller grain area above this
 };
 
@@ -46,10 +45,10 @@ public:
 
 /// Result of the last force evaluation for one entry of the neighbour list.
 struct PairResult {
-  Vec2 point{0, 0};  ///< contact point (overlap centroid)
-  Vec2 normal{0, 0}; ///< unit normal from i to j
-  Vec2 force{0, 0};  ///< total force on j (on i: -force) [N/m]
-  double area = 0;   ///< overlap area [m^2]; 0 if not in contact
+  Vec2 point{0, 0};            ///< contact point (overlap centroid)
+  Vec2 normal{0, 0};           ///< unit normal from i to j
+  Vec2 force{0, 0};            ///< total force on j (on i: -force) [N/m]
+  double area = 0;             ///< overlap area [m^2]; 0 if not in contact
   double normal_stiffness = 0; ///< k_n = E L / l_c [Pa]
 };
 
@@ -108,7 +107,7 @@ public:
   double mass(int g) const { return mass_[g]; }
   double inertia(int g) const { return inertia_[g]; }
   double area(int g) const { return area_[g]; }
-  double radius(int g) const { return radius_[g]; }  ///< equal-area radius
+  double radius(int g) const { return radius_[g]; } ///< equal-area radius
   double bounding_radius(int g) const { return bounding_radius_[g]; }
   PolygonView world_polygon(int g) const {
     return {world_.data() + offset_[g], offset_[g + 1] - offset_[g]};
@@ -136,8 +135,8 @@ private:
   void update_world_vertices();
   void compute_body_normals();
   ConvexShape shape(int g) const {
-    return {world_.data() + offset_[g], world_normal_.data() + offset_[g], offset_[g + 1] - offset_[g],
-            centre_[g], bounding_radius_[g]};
+    return {world_.data() + offset_[g], world_normal_.data() + offset_[g],
+            offset_[g + 1] - offset_[g], centre_[g], bounding_radius_[g]};
   }
   void compute_forces(bool update_history);
   void check_state() const;
@@ -145,12 +144,12 @@ private:
   SampleParameters params_;
   Walls walls_;
   // grains
-  std::vector<Vec2> body_;            ///< body-frame vertices, flat
-  std::vector<Vec2> body_normal_;     ///< unit outward edge normals in the body frame (derived)
+  std::vector<Vec2> body_;              ///< body-frame vertices, flat
+  std::vector<Vec2> body_normal_;       ///< unit outward edge normals in the body frame (derived)
   std::vector<std::int32_t> offset_{0}; ///< grain g: body_[offset_[g] .. offset_[g+1])
   std::vector<double> mass_, inertia_, area_, radius_, bounding_radius_;
   // state
-  DofState dofs_;                     ///< dofs 3g, 3g+1, 3g+2 = x, y, theta
+  DofState dofs_;                         ///< dofs 3g, 3g+1, 3g+2 = x, y, theta
   std::vector<unsigned char> prescribed_; ///< per dof
   std::int64_t step_ = 0;
   double time_ = 0;

@@ -5,9 +5,8 @@
 /// grain–grain contact. A wall is fixed, moves with a prescribed velocity (the platens), or is
 /// servo-controlled to a prescribed pressure (the side walls; all four during consolidation).
 
-#include <cosmic/micro/conventions.h>
-
 #include <array>
+#include <cosmic/micro/conventions.h>
 
 namespace cosmic::micro {
 
@@ -19,8 +18,8 @@ struct Wall {
   double velocity = 0; ///< prescribed d(coordinate)/dt (velocity control) [m/s]
   double pressure = 0; ///< prescribed pressure, > 0 pushes into the box (pressure control) [Pa]
   // Results of the last force evaluation:
-  double servo_integral = 0; ///< integral part of the servo speed (pressure control) [m/s]
-  Vec2 force{0, 0};           ///< total contact force the grains exert on the wall [N/m]
+  double servo_integral = 0;    ///< integral part of the servo speed (pressure control) [m/s]
+  Vec2 force{0, 0};             ///< total contact force the grains exert on the wall [N/m]
   double contact_stiffness = 0; ///< sum of k_n over its contacts [Pa]
   int contacts = 0;
 };
@@ -33,9 +32,9 @@ struct Wall {
 /// walls of a compression test) by an error proportional to the speed; the integral part
 /// learns that speed and removes the lag.
 struct ServoParameters {
-  double gain = 0.02;           ///< [-]; above ~0.1 the contact dampers make the loop unstable
-  double integral_steps = 200;  ///< integral time in steps [-]; 0 switches the integral off
-  double max_speed = 0.0;       ///< [m/s]; must be set > 0 for pressure control
+  double gain = 0.02;          ///< [-]; above ~0.1 the contact dampers make the loop unstable
+  double integral_steps = 200; ///< integral time in steps [-]; 0 switches the integral off
+  double max_speed = 0.0;      ///< [m/s]; must be set > 0 for pressure control
 };
 
 class Walls {
