@@ -79,6 +79,9 @@ void Sample::update_world_vertices() {
   world_.resize(body_.size());
   world_normal_.resize(body_.size());
   centre_.resize(n);
+  velocity_.resize(n);
+  omega_.resize(n);
+  const double inv_dt = 1.0 / params_.time_step;
   const int nt = params_.threads;
 #pragma omp parallel for num_threads(nt) schedule(static) if (nt > 1)
   for (int g = 0; g < n; ++g) {
@@ -86,6 +89,8 @@ void Sample::update_world_vertices() {
     const double th = dofs_.r[0][3 * g + 2];
     const double c = std::cos(th), s = std::sin(th);
     centre_[g] = x;
+    velocity_[g] = Vec2(dofs_.r[1][3 * g], dofs_.r[1][3 * g + 1]) * inv_dt;
+    omega_[g] = dofs_.r[1][3 * g + 2] * inv_dt;
     for (int k = offset_[g]; k < offset_[g + 1]; ++k) {
       world_[k] = x + rotate(body_[k], c, s);
       world_normal_[k] = rotate(body_normal_[k], c, s);
@@ -134,8 +139,8 @@ void Sample::compute_forces(bool update_history) {
       touching =
           (xj - xi).squaredNorm() < rr * rr && convex_overlap(shape(i), shape(j), xj - xi, ov);
       if (touching) {
-        const Vec2 vi = velocity(i) + angular_velocity(i) * perp(ov.centroid - xi);
-        const Vec2 vj = velocity(j) + angular_velocity(j) * perp(ov.centroid - xj);
+        const Vec2 vi = velocity_[i] + omega_[i] * perp(ov.centroid - xi);
+        const Vec2 vj = velocity_[j] + omega_[j] * perp(ov.centroid - xj);
         v_rel = vj - vi;
         cs.l_c = law.normal.characteristic_length(radius_[i], radius_[j]);
         cs.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
@@ -146,7 +151,7 @@ void Sample::compute_forces(bool update_history) {
       touching = (xi - walls_.point(w)).dot(nin) < bounding_radius_[i] &&
                  halfplane_overlap(world_polygon(i), walls_.point(w), nin, ov);
       if (touching) {
-        const Vec2 vi = velocity(i) + angular_velocity(i) * perp(ov.centroid - xi);
+        const Vec2 vi = velocity_[i] + omega_[i] * perp(ov.centroid - xi);
         v_rel = walls_.velocity_vector(w) - vi;
         cs.l_c = law.normal.wall_characteristic_length(radius_[i]);
         cs.m_eff = mass_[i];

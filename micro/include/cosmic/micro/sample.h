@@ -155,7 +155,8 @@ private:
   double time_ = 0;
   NeighborList neighbors_;
   // work arrays, recomputed every step
-  std::vector<Vec2> world_, world_normal_, centre_;
+  std::vector<Vec2> world_, world_normal_, centre_, velocity_; ///< at the predicted state
+  std::vector<double> omega_;
   std::vector<PairResult> results_;
   std::vector<Vec2> force_;
   std::vector<double> torque_, accel_;
