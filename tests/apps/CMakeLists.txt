@@ -40,3 +40,9 @@ add_test(NAME app.dem_biaxial.tiny_run
          COMMAND $<TARGET_FILE:dem_biaxial> ${work}/tiny.prm --overwrite --threads 1)
 set_tests_properties(app.dem_biaxial.tiny_run PROPERTIES
                      PASS_REGULAR_EXPRESSION "finished at step")
+
+# SIGINT writes a checkpoint (exit 130) and --restart finishes the run.
+file(WRITE ${work}/sigint.prm "subsection Specimen\n set Number of grains = 150\n set Width = 0.0098\nend\nsubsection Loading\n set Final axial strain = 0.03\n set Inertial number = 1e-3\nend\nsubsection Output\n set Directory = ${work}/out_sigint\n set Progress interval = 0.2\nend\n")
+add_test(NAME app.dem_biaxial.sigint_checkpoint_restart
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigint_checkpoint.sh $<TARGET_FILE:dem_biaxial>
+                 ${work}/sigint.prm ${work}/out_sigint)
