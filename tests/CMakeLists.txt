@@ -9,6 +9,7 @@ add_executable(test_micro
   micro/test_sample.cc
   micro/test_overlap_paths.cc
   micro/test_biaxial.cc
+  micro/test_neighbor_list.cc
   micro/test_packing.cc
   micro/test_overlap.cc
   micro/test_atomic_file.cc

@@ -38,14 +38,22 @@ void NeighborList::build(const std::vector<Vec2>& x, const std::vector<double>& 
       lo = lo.cwiseMin(x[g]);
       hi = hi.cwiseMax(x[g]);
     }
-    const double h = 2.0 * r_max + skin;
-    const int nx = std::max(1, std::min(4096, static_cast<int>((hi.x() - lo.x()) / h) + 1));
-    const int ny = std::max(1, std::min(4096, static_cast<int>((hi.y() - lo.y()) / h) + 1));
+    // Cells at least one interaction range wide, and no more cells than a few per grain (a
+    // grain far away from the rest must not blow the grid up).
+    const double range = 2.0 * r_max + skin;
+    const double ex = hi.x() - lo.x(), ey = hi.y() - lo.y();
+    const double max_cells = 4.0 * n + 16.0;
+    double h = range;
+    if ((ex / h + 1.0) * (ey / h + 1.0) > max_cells)
+      h = std::max(h, std::sqrt(ex * ey / max_cells) * 2.0 + (ex + ey) / max_cells);
+    const double hx = h, hy = h;
+    const int nx = static_cast<int>(ex / hx) + 1;
+    const int ny = static_cast<int>(ey / hy) + 1;
     cell_head_.assign(static_cast<std::size_t>(nx) * ny, -1);
     next_.assign(n, -1);
     auto cell_of = [&](const Vec2& p, int& cx, int& cy) {
-      cx = std::clamp(static_cast<int>((p.x() - lo.x()) / h), 0, nx - 1);
-      cy = std::clamp(static_cast<int>((p.y() - lo.y()) / h), 0, ny - 1);
+      cx = std::clamp(static_cast<int>((p.x() - lo.x()) / hx), 0, nx - 1);
+      cy = std::clamp(static_cast<int>((p.y() - lo.y()) / hy), 0, ny - 1);
     };
     // Insert in reverse so each cell's chain runs in increasing grain order.
     for (int g = n - 1; g >= 0; --g) {
