@@ -139,8 +139,7 @@ void BiaxialTest::advance() {
       throw std::runtime_error(os.str());
     }
   } else if (stage_ == Stage::compression) {
-    const double eps22 = (sample_.walls().height() - H0_) / H0_;
-    if (-eps22 >= params_.final_strain)
+    if (-axial_strain() >= params_.final_strain)
       stage_ = Stage::done;
   }
 }

@@ -255,7 +255,7 @@ RunStatus Runner::run() {
        << " thread(s)\n";
   if (!opt_.restart)
     record_row();
-  strain_at_start_ = -test_.response().eps22;
+  strain_at_start_ = -test_.axial_strain();
   const double interval = opt_.snapshot_strain_interval;
   try {
     while (test_.stage() != BiaxialTest::Stage::done) {
@@ -282,7 +282,7 @@ RunStatus Runner::run() {
       if ((step - test_.stage_start_step()) % opt_.response_interval == 0)
         record_row();
       if (test_.stage() != BiaxialTest::Stage::consolidation && interval > 0) {
-        const double eps = -test_.response().eps22;
+        const double eps = -test_.axial_strain();
         const int due = static_cast<int>(std::floor(eps / interval + 1e-9));
         if (due >= static_cast<int>(snapshot_times_.size()) &&
             test_.stage() != BiaxialTest::Stage::done)

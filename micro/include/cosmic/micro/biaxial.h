@@ -83,6 +83,8 @@ public:
   void advance();
   Stage stage() const { return stage_; }
   BiaxialResponse response() const;
+  /// eps22 alone, without the pass over all contacts that response() makes.
+  double axial_strain() const { return (sample_.walls().height() - H0_) / H0_; }
   /// Whether consolidation has converged at the current state (evaluated every step of it).
   bool consolidated() const;
 
