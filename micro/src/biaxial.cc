@@ -2,7 +2,6 @@
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/packing.h>
-#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -164,14 +163,13 @@ BiaxialResponse BiaxialTest::response() const {
 }
 
 namespace {
-constexpr char magic[8] = {'C', 'O', 'S', 'M', 'B', 'I', 'A', 'X'};
+constexpr char magic[9] = "COSMBIAX";
 constexpr std::uint32_t version = 1;
 } // namespace
 
 void BiaxialTest::save(std::ostream& os) const {
   using binary::put;
-  os.write(magic, sizeof magic);
-  put(os, version);
+  binary::put_header(os, magic, version);
   const std::string fp = params_.fingerprint();
   put(os, std::vector<char>(fp.begin(), fp.end()));
   put(os, stage_);
@@ -185,14 +183,7 @@ void BiaxialTest::save(std::ostream& os) const {
 
 void BiaxialTest::load(std::istream& is) {
   using binary::get;
-  char m[8];
-  if (!is.read(m, sizeof m) || std::memcmp(m, magic, sizeof m) != 0)
-    throw std::runtime_error("not a cosmic biaxial checkpoint (bad magic)");
-  std::uint32_t v = 0;
-  get(is, v, "version");
-  if (v != version)
-    throw std::runtime_error("biaxial checkpoint has format version " + std::to_string(v) +
-                             ", this build reads " + std::to_string(version));
+  binary::check_header(is, magic, version, "cosmic biaxial checkpoint");
   std::vector<char> fp;
   get(is, fp, "parameters");
   if (std::string(fp.begin(), fp.end()) != params_.fingerprint())

@@ -32,7 +32,8 @@ std::string response_csv_header() {
 
 namespace {
 
-constexpr char run_magic[8] = {'C', 'O', 'S', 'M', 'R', 'U', 'N', '1'};
+constexpr char run_magic[9] = "COSMRUN1";
+constexpr std::uint32_t run_version = 1;
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0)
@@ -116,7 +117,7 @@ void Runner::prepare_folder() {
 void Runner::write_checkpoint() {
   const std::string path = (dir_ / "checkpoint.bin").string();
   write_file_atomically(path, [&](std::ostream& os) {
-    os.write(run_magic, sizeof run_magic);
+    binary::put_header(os, run_magic, run_version);
     binary::put(os, run_id_);
     binary::put(os, consolidation_rows_);
     binary::put(os, compression_rows_);
@@ -131,9 +132,11 @@ void Runner::load_checkpoint() {
   std::ifstream is(path, std::ios::binary);
   if (!is)
     throw std::runtime_error("--restart: no checkpoint '" + path.string() + "'");
-  char m[8];
-  if (!is.read(m, sizeof m) || std::memcmp(m, run_magic, sizeof m) != 0)
-    throw std::runtime_error("'" + path.string() + "' is not a cosmic biaxial run checkpoint");
+  try {
+    binary::check_header(is, run_magic, run_version, "cosmic biaxial run checkpoint");
+  } catch (const std::exception& e) {
+    throw std::runtime_error("'" + path.string() + "': " + e.what());
+  }
   std::uint64_t id = 0;
   binary::get(is, id, "run id");
   binary::get(is, consolidation_rows_, "response");

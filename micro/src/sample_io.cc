@@ -3,19 +3,17 @@
 // the servo of the next step and the diagnostics read them.
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/sample.h>
-#include <cstring>
 
 namespace cosmic::micro {
 
 namespace {
-constexpr char magic[8] = {'C', 'O', 'S', 'M', 'S', 'M', 'P', 'L'};
+constexpr char magic[9] = "COSMSMPL";
 constexpr std::uint32_t version = 1;
 } // namespace
 
 void Sample::save(std::ostream& os) const {
   using binary::put;
-  os.write(magic, sizeof magic);
-  put(os, version);
+  binary::put_header(os, magic, version);
   put(os, params_);
   put(os, walls_);
   put(os, body_);
@@ -46,14 +44,7 @@ void Sample::save(std::ostream& os) const {
 
 Sample Sample::load(std::istream& is) {
   using binary::get;
-  char m[8];
-  if (!is.read(m, sizeof m) || std::memcmp(m, magic, sizeof m) != 0)
-    throw std::runtime_error("not a cosmic sample checkpoint (bad magic)");
-  std::uint32_t v = 0;
-  get(is, v, "version");
-  if (v != version)
-    throw std::runtime_error("sample checkpoint has format version " + std::to_string(v) +
-                             ", this build reads version " + std::to_string(version));
+  binary::check_header(is, magic, version, "cosmic sample checkpoint");
   Sample s;
   get(is, s.params_, "parameters");
   get(is, s.walls_, "walls");

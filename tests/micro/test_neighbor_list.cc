@@ -1,9 +1,7 @@
 // The cell-list neighbour search finds exactly the pairs an all-pairs loop finds, also for a
 // grain far away from the others, and keeps contact history across rebuilds.
 #include <cosmic/micro/neighbor_list.h>
-
 #include <gtest/gtest.h>
-
 #include <random>
 #include <set>
 

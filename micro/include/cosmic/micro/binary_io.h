@@ -4,6 +4,8 @@
 /// with a clear error on a short read. Used by checkpoints (same machine, same build).
 /// T must be bitwise copyable: PODs, fixed-size Eigen types, and aggregates of them.
 
+#include <cstdint>
+#include <cstring>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -40,6 +42,25 @@ void get(std::istream& is, std::vector<T>& v, const char* what) {
   v.resize(n);
   if (!is.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
     throw std::runtime_error(std::string("truncated data while reading ") + what);
+}
+
+/// Writes an 8-character magic and a format version.
+inline void put_header(std::ostream& os, const char (&magic)[9], std::uint32_t version) {
+  os.write(magic, 8);
+  put(os, version);
+}
+
+/// Reads and checks what put_header wrote; `what` names the kind of file in the messages.
+inline void check_header(std::istream& is, const char (&magic)[9], std::uint32_t version,
+                         const std::string& what) {
+  char m[8];
+  if (!is.read(m, 8) || std::memcmp(m, magic, 8) != 0)
+    throw std::runtime_error("not a " + what + " (bad magic)");
+  std::uint32_t v = 0;
+  get(is, v, "format version");
+  if (v != version)
+    throw std::runtime_error(what + " has format version " + std::to_string(v) +
+                             ", this build reads version " + std::to_string(version));
 }
 
 } // namespace cosmic::micro::binary
