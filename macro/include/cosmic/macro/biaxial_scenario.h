@@ -1,0 +1,69 @@
+#pragma once
+/**
+ * @file
+ * The biaxial specimen (method.md §2, seed §6.2) as a continuum boundary-value problem.
+ *
+ * Boundary ids: 0 = left (x = x_min), 1 = right, 2 = bottom platen (y = y_min), 3 = top
+ * platen. They are assigned geometrically after the mesh is built, for the generated
+ * rectangle and for a gmsh mesh alike, so a gmsh file needs no particular physical tags.
+ *
+ * - bottom platen: u2 = 0; top platen: u2 = t * (Platen displacement), t the load factor
+ *   (negative displacement = compression);
+ * - rough platens: also u1 = 0 on both; smooth: u1 free, except u1 = 0 at the bottom-left
+ *   corner to remove the rigid translation;
+ * - rotation on the platens: free, or phi = 0;
+ * - lateral faces: traction -p n (confining pressure p >= 0), at full value for every t,
+ *   so the state at t = 0 is the confined specimen before axial loading.
+ */
+#include "cosmic/macro/scenario.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace cosmic::macro {
+
+struct BiaxialParameters {
+  std::string mesh_source = "rectangle"; ///< rectangle | gmsh
+  std::string mesh_file;
+  double width = 1.0, height = 2.0;  ///< [m]
+  unsigned int cells_x = 5, cells_y = 10;
+  unsigned int global_refinements = 0;
+  bool rough_platens = true;
+  bool fixed_platen_rotation = false;
+  double confining_pressure = 0.0; ///< p [Pa]
+  double platen_displacement = -0.01; ///< final top displacement [m]
+
+  /// `subsection Geometry` and `subsection Boundary conditions`.
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+class BiaxialScenario : public Scenario {
+public:
+  enum Boundary : dealii::types::boundary_id { left = 0, right = 1, bottom = 2, top = 3 };
+
+  explicit BiaxialScenario(const BiaxialParameters& p) : p_(p) {}
+
+  void create_mesh(dealii::Triangulation<2>& tria) const override;
+  void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
+                                 dealii::AffineConstraints<double>& constraints) const override;
+  std::set<dealii::types::boundary_id> loaded_boundaries() const override {
+    return {left, right};
+  }
+  void boundary_load(dealii::types::boundary_id id, const dealii::Point<2>& x,
+                     const dealii::Tensor<1, 2>& normal, double t, dealii::Tensor<1, 2>& traction,
+                     double& couple_traction) const override;
+
+  /// Specimen size, known after create_mesh (from the mesh's bounding box).
+  double width() const { return width_; }
+  double height() const { return height_; }
+  const BiaxialParameters& parameters() const { return p_; }
+
+private:
+  BiaxialParameters p_;
+  mutable double width_ = 0, height_ = 0;
+  mutable dealii::Point<2> lower_left_;
+};
+
+} // namespace cosmic::macro

@@ -1,0 +1,146 @@
+#pragma once
+/**
+ * @file
+ * The distributed Cosserat finite-element model: FESystem(FE_Q(p)^2, FE_Q(q)) for
+ * (u1, u2, phi) on a parallel::distributed::Triangulation, PETSc matrices and vectors,
+ * residual and tangent from a ConstitutiveModel, Newton-Raphson for one load step.
+ *
+ * Weak form (method.md §4): R_i = int (T : dgamma_i + m . dkappa_i) - int (b . du_i + c dphi_i)
+ * - int_boundary (t . du_i + mbar dphi_i), with dgamma_i = grad du_i + eps dphi_i,
+ * dkappa_i = grad dphi_i. The load stepping lives in load_stepping.h.
+ */
+#include "cosmic/macro/constitutive_model.h"
+#include "cosmic/macro/parameters.h"
+#include "cosmic/macro/scenario.h"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+
+#include <memory>
+#include <string>
+
+namespace cosmic::macro {
+
+/// Outcome of the Newton iteration of one load step.
+struct NewtonResult {
+  bool converged = false;
+  unsigned int iterations = 0;       ///< number of tangent solves
+  unsigned int linear_iterations = 0; ///< Krylov iterations summed over the step
+  double initial_residual = 0;
+  double final_residual = 0;
+  std::string failure; ///< why it did not converge (empty if converged)
+};
+
+/// Wall-clock seconds (this rank) spent in each phase, summed over the life of the problem.
+struct PhaseTimes {
+  double setup = 0, constitutive = 0, assembly = 0, solve = 0;
+};
+
+class CosseratProblem {
+public:
+  CosseratProblem(MPI_Comm comm, const Scenario& scenario, ConstitutiveModel& model,
+                  const FiniteElementParameters& fe, const NewtonParameters& newton,
+                  const LinearSolverParameters& solver, unsigned int global_refinements = 0,
+                  bool verbose = true);
+  ~CosseratProblem();
+
+  /// Mesh, DoFs, matrix, quadrature-point numbering; initialises the model's history.
+  void setup();
+
+  /// Newton iteration for load factor @p t, starting from the last accepted solution.
+  /// Does not commit the model's history: call accept_step() or reject_step() after it.
+  NewtonResult solve_step(double t);
+  /// The last solve_step converged: commit the history, keep the solution.
+  void accept_step();
+  /// The last solve_step failed: revert the history and the solution.
+  void reject_step();
+
+  /// Sum of the nodal reaction forces (the unconstrained residual) over the DoFs of
+  /// @p component on boundary @p id, i.e. the force the support exerts on the body [N/m].
+  double boundary_reaction(dealii::types::boundary_id id, unsigned int component) const;
+
+  /// L2 norms of the error against @p exact (3 components: u1, u2, phi), as
+  /// {|u - u_exact|, |phi - phi_exact|}; also L2 norms of the exact field if requested.
+  std::pair<double, double> l2_errors(const dealii::Function<2>& exact,
+                                      std::pair<double, double>* exact_norms = nullptr) const;
+
+  /// Assembles residual and tangent at the current solution without solving (benchmarks).
+  /// Returns false on a constitutive failure.
+  bool assemble(bool with_matrix);
+  /// Solves the current linear system once (benchmarks); returns Krylov iterations.
+  unsigned int solve_linear_system();
+
+  const dealii::DoFHandler<2>& dof_handler() const { return dof_handler_; }
+  const dealii::parallel::distributed::Triangulation<2>& triangulation() const { return tria_; }
+  const dealii::FESystem<2>& fe() const { return fe_; }
+  const dealii::Mapping<2>& mapping() const { return mapping_; }
+  /// Current solution, with ghost entries (locally relevant).
+  const dealii::PETScWrappers::MPI::Vector& solution() const { return solution_ghosted_; }
+  MPI_Comm communicator() const { return comm_; }
+  dealii::types::global_dof_index n_dofs() const { return dof_handler_.n_dofs(); }
+  PhaseTimes phase_times() const;
+  /// Prints the TimerOutput table (rank 0).
+  void print_timing_summary() const { timer_.print_summary(); }
+  dealii::ConditionalOStream& pcout() { return pcout_; }
+
+  /// Quadrature data of the last evaluation, for output: index range of the points of a
+  /// locally owned cell is [first_point(cell), first_point(cell) + n_q_points()).
+  const ConstitutiveInputs& point_inputs() const { return inputs_; }
+  const ConstitutiveOutputs& point_outputs() const { return outputs_; }
+  std::size_t first_point(unsigned int active_cell_index) const {
+    return first_point_[active_cell_index];
+  }
+  unsigned int n_q_points() const { return quadrature_.size(); }
+  const dealii::Quadrature<2>& quadrature() const { return quadrature_; }
+
+private:
+  void make_constraints(double t);
+  bool evaluate_model(std::string& failure);
+  void assemble_system(bool with_matrix);
+
+  MPI_Comm comm_;
+  const Scenario& scenario_;
+  ConstitutiveModel& model_;
+  NewtonParameters newton_;
+  LinearSolverParameters solver_;
+  unsigned int global_refinements_;
+  dealii::ConditionalOStream pcout_;
+  bool verbose_;
+
+  dealii::parallel::distributed::Triangulation<2> tria_;
+  dealii::FESystem<2> fe_;
+  dealii::MappingQ<2> mapping_;
+  dealii::QGauss<2> quadrature_;
+  dealii::QGauss<1> face_quadrature_;
+  dealii::DoFHandler<2> dof_handler_;
+
+  dealii::IndexSet owned_, relevant_;
+  dealii::AffineConstraints<double> constraints_;      ///< with the boundary values of t
+  dealii::AffineConstraints<double> zero_constraints_; ///< same DoFs, homogeneous
+
+  dealii::PETScWrappers::MPI::SparseMatrix tangent_;
+  dealii::PETScWrappers::MPI::Vector residual_;            ///< constrained entries zero
+  dealii::PETScWrappers::MPI::Vector unconstrained_residual_; ///< f_int - f_ext, all DoFs
+  dealii::PETScWrappers::MPI::Vector solution_;            ///< owned
+  dealii::PETScWrappers::MPI::Vector solution_ghosted_;
+  dealii::PETScWrappers::MPI::Vector converged_solution_;  ///< owned, last accepted
+  dealii::PETScWrappers::MPI::Vector increment_;           ///< owned
+
+  double current_load_ = 0; ///< load factor of the step being solved
+  std::vector<std::size_t> first_point_; ///< by active cell index
+  ConstitutiveInputs inputs_;
+  ConstitutiveOutputs outputs_;
+  mutable dealii::TimerOutput timer_;
+};
+
+} // namespace cosmic::macro

@@ -1,0 +1,34 @@
+#pragma once
+/**
+ * @file
+ * ParaView output of a CosseratProblem: one .vtu per rank, a .pvtu per step and a .pvd
+ * index, all written atomically (temp + rename).
+ *
+ * Point data: displacement (u1, u2) and rotation phi. Cell data (averages over the cell's
+ * quadrature points, weighted by JxW, of the last constitutive evaluation): T_11, T_12,
+ * T_21, T_22 (first index = force direction), |T_12 - T_21|, m_1, m_2, |m|, gamma_ij,
+ * kappa_j, and the owning MPI rank.
+ */
+#include "cosmic/macro/cosserat_problem.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace cosmic::macro {
+
+class FieldOutput {
+public:
+  FieldOutput(std::string directory, std::string basename)
+      : directory_(std::move(directory)), basename_(std::move(basename)) {}
+
+  /// Writes the fields of the current (converged) state as step @p step; @p time is the
+  /// value shown by ParaView's time control (e.g. the load factor).
+  void write(const CosseratProblem& problem, unsigned int step, double time);
+
+private:
+  std::string directory_, basename_;
+  std::vector<std::pair<double, std::string>> records_;
+};
+
+} // namespace cosmic::macro

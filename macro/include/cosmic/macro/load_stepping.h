@@ -1,0 +1,36 @@
+#pragma once
+/**
+ * @file
+ * Load stepping with cutbacks around CosseratProblem::solve_step.
+ *
+ * The load factor goes from 0 to 1 in equal increments. A step whose Newton iteration fails
+ * (divergence, no convergence, linear-solver or constitutive failure) is rejected: the
+ * model's history and the solution are reverted, the increment is halved and the step is
+ * retried; the reason is logged. After a successful cut-back step the increment grows back
+ * (doubling, up to the nominal one). An unconverged step is never accepted: after
+ * `Max cutbacks` halvings in a row the run stops with an exception naming the cause, and
+ * the steps converged so far have already been reported to the callback (and written).
+ */
+#include "cosmic/macro/cosserat_problem.h"
+#include "cosmic/macro/parameters.h"
+
+#include <functional>
+
+namespace cosmic::macro {
+
+struct LoadStepInfo {
+  unsigned int step = 0;   ///< 0 = initial state (load factor 0), then 1, 2, ...
+  double load_factor = 0;  ///< t in [0, 1]
+  NewtonResult newton;     ///< of the accepted attempt
+  unsigned int cutbacks = 0; ///< rejected attempts before this step was accepted
+};
+
+using StepCallback = std::function<void(const LoadStepInfo&)>;
+
+/// @param solve_initial_state  solve t = 0 first (e.g. the confining pressure alone) and
+///                             report it as step 0.
+/// @throws std::runtime_error  if a step still fails after the allowed cutbacks.
+void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& params,
+                   bool solve_initial_state, const StepCallback& on_converged_step);
+
+} // namespace cosmic::macro

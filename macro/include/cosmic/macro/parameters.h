@@ -1,0 +1,65 @@
+#pragma once
+/**
+ * @file
+ * Parameter groups of the macro model, step-44 style: each a small struct with
+ * declare_parameters / parse_parameters, declared inside its own subsection.
+ * Units: SI (m, Pa, N/m for forces per unit thickness; plane strain, unit thickness).
+ */
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace cosmic::macro {
+
+/// `subsection Finite element`: polynomial degrees of the FESystem(FE_Q(p)^2, FE_Q(q)).
+struct FiniteElementParameters {
+  unsigned int displacement_degree = 2;
+  unsigned int rotation_degree = 1;
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// `subsection Newton`: convergence of the Newton-Raphson iteration of one load step.
+struct NewtonParameters {
+  unsigned int max_iterations = 15;
+  double residual_tolerance = 1e-8;  ///< |R_k| <= tol |R_0| ...
+  double absolute_residual = 1e-14;  ///< ... or |R_k| <= this
+  double increment_tolerance = 1e-6; ///< and |du_k| <= tol |Delta u of the step|
+  double linear_tolerance = 1e-9;    ///< |R_k| <= this |R_0| alone is enough ("linear step")
+  double divergence_factor = 1e4;    ///< |R_k| > this |R_0| means divergence
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// `subsection Linear solver`.
+struct LinearSolverParameters {
+  std::string type = "direct"; ///< direct (MUMPS) | cg | gmres (both with BoomerAMG)
+  double relative_tolerance = 1e-11;
+  unsigned int max_iterations = 5000;
+  double amg_strong_threshold = 0.25;
+  bool symmetric = true; ///< the tangent is symmetric (MUMPS LDL^T, AMG symmetric smoother)
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// `subsection Load stepping`.
+struct LoadSteppingParameters {
+  unsigned int n_steps = 10;
+  unsigned int max_cutbacks = 8; ///< halvings of one step before the run is abandoned
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// `subsection Output`.
+struct OutputParameters {
+  std::string directory = "output";
+  bool overwrite = false;
+  unsigned int vtu_interval = 1; ///< write ParaView files every this many steps (0: never)
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// Parses @p file into @p prm; throws std::runtime_error naming the file and the cause.
+void read_parameter_file(dealii::ParameterHandler& prm, const std::string& file);
+
+} // namespace cosmic::macro

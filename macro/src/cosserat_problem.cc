@@ -1,0 +1,430 @@
+#include "cosmic/macro/cosserat_problem.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/petsc_precondition.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace cosmic::macro {
+
+using namespace dealii;
+
+namespace {
+const FEValuesExtractors::Vector displacement(0);
+const FEValuesExtractors::Scalar rotation(2);
+
+/// gamma = grad u + eps phi (eps_12 = 1, eps_21 = -1): the Cosserat strain of method.md §4.
+Tensor<2, 2> cosserat_strain(const Tensor<2, 2>& grad_u, double phi) {
+  Tensor<2, 2> gamma = grad_u;
+  gamma[0][1] += phi;
+  gamma[1][0] -= phi;
+  return gamma;
+}
+} // namespace
+
+CosseratProblem::CosseratProblem(MPI_Comm comm, const Scenario& scenario,
+                                 ConstitutiveModel& model, const FiniteElementParameters& fe,
+                                 const NewtonParameters& newton,
+                                 const LinearSolverParameters& solver,
+                                 unsigned int global_refinements, bool verbose)
+    : comm_(comm), scenario_(scenario), model_(model), newton_(newton), solver_(solver),
+      global_refinements_(global_refinements),
+      pcout_(std::cout, Utilities::MPI::this_mpi_process(comm) == 0 && verbose),
+      verbose_(verbose), tria_(comm), fe_(FE_Q<2>(fe.displacement_degree), 2,
+                                          FE_Q<2>(fe.rotation_degree), 1),
+      mapping_(1), quadrature_(std::max(fe.displacement_degree, fe.rotation_degree) + 1),
+      face_quadrature_(std::max(fe.displacement_degree, fe.rotation_degree) + 1),
+      dof_handler_(tria_), timer_(comm, pcout_, TimerOutput::never, TimerOutput::wall_times) {}
+
+CosseratProblem::~CosseratProblem() { dof_handler_.clear(); }
+
+PhaseTimes CosseratProblem::phase_times() const {
+  const auto t = timer_.get_summary_data(TimerOutput::total_wall_time);
+  auto get = [&](const char* name) { return t.count(name) ? t.at(name) : 0.0; };
+  return {get("setup"), get("constitutive model"), get("assembly"), get("linear solve")};
+}
+
+void CosseratProblem::setup() {
+  TimerOutput::Scope scope(timer_, "setup");
+  {
+    // The scenario builds and checks a serial coarse mesh; every rank holds the coarse mesh,
+    // p4est partitions the refined one.
+    Triangulation<2> coarse;
+    scenario_.create_mesh(coarse);
+    tria_.copy_triangulation(coarse);
+  }
+  tria_.refine_global(global_refinements_);
+  dof_handler_.distribute_dofs(fe_);
+  owned_ = dof_handler_.locally_owned_dofs();
+  relevant_ = DoFTools::extract_locally_relevant_dofs(dof_handler_);
+
+  make_constraints(0.0);
+  DynamicSparsityPattern dsp(relevant_);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, zero_constraints_, false);
+  SparsityTools::distribute_sparsity_pattern(dsp, owned_, comm_, relevant_);
+  tangent_.reinit(owned_, owned_, dsp, comm_);
+
+  residual_.reinit(owned_, comm_);
+  unconstrained_residual_.reinit(owned_, comm_);
+  solution_.reinit(owned_, comm_);
+  converged_solution_.reinit(owned_, comm_);
+  increment_.reinit(owned_, comm_);
+  solution_ghosted_.reinit(owned_, relevant_, comm_);
+
+  // Number the quadrature points of the locally owned cells once; the mesh never changes
+  // during a run, so the model's history can be stored by this index.
+  first_point_.assign(tria_.n_active_cells(), numbers::invalid_unsigned_int);
+  std::size_t n_points = 0;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned()) {
+      first_point_[cell->active_cell_index()] = n_points;
+      n_points += quadrature_.size();
+    }
+  inputs_.resize(n_points);
+  outputs_.resize(n_points);
+  FEValues<2> fe_values(mapping_, fe_, quadrature_, update_quadrature_points);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned()) {
+      fe_values.reinit(cell);
+      for (unsigned int q = 0; q < quadrature_.size(); ++q)
+        inputs_.position[first_point_[cell->active_cell_index()] + q] =
+            fe_values.quadrature_point(q);
+    }
+  model_.initialize(n_points);
+
+  pcout_ << "Mesh: " << tria_.n_global_active_cells() << " cells, " << dof_handler_.n_dofs()
+         << " DoFs (Q" << fe_.base_element(0).degree << "^2 / Q" << fe_.base_element(1).degree
+         << "), " << Utilities::MPI::n_mpi_processes(comm_) << " MPI rank(s)\n";
+}
+
+void CosseratProblem::make_constraints(double t) {
+  constraints_.clear();
+  constraints_.reinit(relevant_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
+  scenario_.add_dirichlet_constraints(dof_handler_, t, constraints_);
+  constraints_.close();
+
+  // Newton corrections keep the boundary values: the same constraints, homogeneous.
+  zero_constraints_.clear();
+  zero_constraints_.reinit(relevant_);
+  for (const auto& line : constraints_.get_lines()) {
+    zero_constraints_.add_line(line.index);
+    zero_constraints_.add_entries(line.index, line.entries);
+  }
+  zero_constraints_.close();
+}
+
+bool CosseratProblem::evaluate_model(std::string& failure) {
+  {
+    TimerOutput::Scope scope(timer_, "assembly");
+    FEValues<2> fe_values(mapping_, fe_, quadrature_, update_gradients | update_values);
+    std::vector<Tensor<2, 2>> grad_u(quadrature_.size());
+    std::vector<Tensor<1, 2>> grad_phi(quadrature_.size());
+    std::vector<double> phi(quadrature_.size());
+    for (const auto& cell : dof_handler_.active_cell_iterators())
+      if (cell->is_locally_owned()) {
+        fe_values.reinit(cell);
+        fe_values[displacement].get_function_gradients(solution_ghosted_, grad_u);
+        fe_values[rotation].get_function_values(solution_ghosted_, phi);
+        fe_values[rotation].get_function_gradients(solution_ghosted_, grad_phi);
+        const std::size_t p0 = first_point_[cell->active_cell_index()];
+        for (unsigned int q = 0; q < quadrature_.size(); ++q) {
+          inputs_.strain[p0 + q] = cosserat_strain(grad_u[q], phi[q]);
+          inputs_.curvature[p0 + q] = grad_phi[q];
+        }
+      }
+  }
+  TimerOutput::Scope scope(timer_, "constitutive model");
+  int local_failure = 0;
+  try {
+    model_.evaluate(inputs_, outputs_);
+  } catch (const ConstitutiveFailure& e) {
+    local_failure = 1;
+    failure = e.what();
+  }
+  // Every rank must take the same decision, so a failure anywhere is a failure everywhere.
+  const int any_failure = Utilities::MPI::max(local_failure, comm_);
+  if (any_failure && !local_failure)
+    failure = "constitutive failure on another rank";
+  return !any_failure;
+}
+
+void CosseratProblem::assemble_system(bool with_matrix) {
+  TimerOutput::Scope scope(timer_, "assembly");
+  if (with_matrix)
+    tangent_ = 0;
+  residual_ = 0;
+  unconstrained_residual_ = 0;
+
+  FEValues<2> fe_values(mapping_, fe_, quadrature_,
+                        update_values | update_gradients | update_JxW_values |
+                            update_quadrature_points);
+  FEFaceValues<2> fe_face_values(mapping_, fe_, face_quadrature_,
+                                 update_values | update_quadrature_points |
+                                     update_normal_vectors | update_JxW_values);
+  const unsigned int n_dofs = fe_.n_dofs_per_cell();
+  FullMatrix<double> cell_matrix(n_dofs, n_dofs);
+  Vector<double> cell_residual(n_dofs);
+  std::vector<types::global_dof_index> dof_indices(n_dofs);
+
+  // Virtual strains of each shape function: dgamma_i = grad du_i + eps dphi_i,
+  // dkappa_i = grad dphi_i; S_j, M_j = tangent applied to shape function j.
+  std::vector<unsigned int> component(n_dofs);
+  for (unsigned int i = 0; i < n_dofs; ++i)
+    component[i] = fe_.system_to_component_index(i).first;
+  std::vector<Tensor<2, 2>> dgamma(n_dofs), S(n_dofs);
+  std::vector<Tensor<1, 2>> dkappa(n_dofs), M(n_dofs);
+  std::vector<double> shape(n_dofs);
+
+  const auto loaded = scenario_.loaded_boundaries();
+  const bool body = scenario_.has_body_load();
+  double t_load = current_load_;
+
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    cell_matrix = 0;
+    cell_residual = 0;
+    const std::size_t p0 = first_point_[cell->active_cell_index()];
+    for (unsigned int q = 0; q < quadrature_.size(); ++q) {
+      const double JxW = fe_values.JxW(q);
+      for (unsigned int i = 0; i < n_dofs; ++i) {
+        const Tensor<1, 2> grad = fe_values.shape_grad(i, q);
+        shape[i] = fe_values.shape_value(i, q);
+        dgamma[i] = 0;
+        dkappa[i] = 0;
+        if (component[i] < 2) {
+          dgamma[i][component[i]] = grad;
+        } else {
+          dgamma[i][0][1] = shape[i];
+          dgamma[i][1][0] = -shape[i];
+          dkappa[i] = grad;
+        }
+      }
+      const Tensor<2, 2>& T = outputs_.stress[p0 + q];
+      const Tensor<1, 2>& m = outputs_.couple_stress[p0 + q];
+      Tensor<1, 2> b;
+      double c = 0;
+      if (body)
+        scenario_.body_load(fe_values.quadrature_point(q), t_load, b, c);
+      for (unsigned int i = 0; i < n_dofs; ++i) {
+        const double external = component[i] < 2 ? b[component[i]] * shape[i] : c * shape[i];
+        cell_residual(i) += (scalar_product(T, dgamma[i]) + m * dkappa[i] - external) * JxW;
+      }
+      if (!with_matrix)
+        continue;
+      const Tensor<4, 2>& dT_dg = outputs_.dstress_dstrain[p0 + q];
+      const Tensor<3, 2>& dT_dk = outputs_.dstress_dcurvature[p0 + q];
+      const Tensor<3, 2>& dm_dg = outputs_.dcouple_dstrain[p0 + q];
+      const Tensor<2, 2>& dm_dk = outputs_.dcouple_dcurvature[p0 + q];
+      for (unsigned int j = 0; j < n_dofs; ++j) {
+        for (unsigned int a = 0; a < 2; ++a)
+          for (unsigned int bb = 0; bb < 2; ++bb) {
+            double s = dT_dk[a][bb][0] * dkappa[j][0] + dT_dk[a][bb][1] * dkappa[j][1];
+            for (unsigned int k = 0; k < 2; ++k)
+              for (unsigned int l = 0; l < 2; ++l)
+                s += dT_dg[a][bb][k][l] * dgamma[j][k][l];
+            S[j][a][bb] = s;
+          }
+        for (unsigned int a = 0; a < 2; ++a)
+          M[j][a] = scalar_product(dm_dg[a], dgamma[j]) + dm_dk[a] * dkappa[j];
+      }
+      for (unsigned int i = 0; i < n_dofs; ++i)
+        for (unsigned int j = 0; j < n_dofs; ++j)
+          cell_matrix(i, j) += (scalar_product(dgamma[i], S[j]) + dkappa[i] * M[j]) * JxW;
+    }
+
+    if (!loaded.empty())
+      for (const unsigned int f : cell->face_indices()) {
+        if (!cell->face(f)->at_boundary() || !loaded.count(cell->face(f)->boundary_id()))
+          continue;
+        fe_face_values.reinit(cell, f);
+        for (unsigned int q = 0; q < face_quadrature_.size(); ++q) {
+          Tensor<1, 2> traction;
+          double couple = 0;
+          scenario_.boundary_load(cell->face(f)->boundary_id(), fe_face_values.quadrature_point(q),
+                                  fe_face_values.normal_vector(q), t_load, traction, couple);
+          for (unsigned int i = 0; i < n_dofs; ++i) {
+            const double phi_i = fe_face_values.shape_value(i, q);
+            const double load = component[i] < 2 ? traction[component[i]] : couple;
+            cell_residual(i) -= load * phi_i * fe_face_values.JxW(q);
+          }
+        }
+      }
+
+    cell->get_dof_indices(dof_indices);
+    if (with_matrix)
+      zero_constraints_.distribute_local_to_global(cell_matrix, cell_residual, dof_indices,
+                                                   tangent_, residual_);
+    else
+      zero_constraints_.distribute_local_to_global(cell_residual, dof_indices, residual_);
+    unconstrained_residual_.add(dof_indices, cell_residual);
+  }
+  if (with_matrix)
+    tangent_.compress(VectorOperation::add);
+  residual_.compress(VectorOperation::add);
+  unconstrained_residual_.compress(VectorOperation::add);
+}
+
+bool CosseratProblem::assemble(bool with_matrix) {
+  std::string failure;
+  if (!evaluate_model(failure))
+    return false;
+  assemble_system(with_matrix);
+  return true;
+}
+
+unsigned int CosseratProblem::solve_linear_system() {
+  TimerOutput::Scope scope(timer_, "linear solve");
+  SolverControl control(solver_.max_iterations,
+                        solver_.relative_tolerance * residual_.l2_norm());
+  increment_ = 0;
+  if (solver_.type == "direct") {
+    PETScWrappers::SparseDirectMUMPS solver(control, comm_);
+    solver.set_symmetric_mode(solver_.symmetric);
+    solver.solve(tangent_, increment_, residual_);
+  } else {
+    PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
+    data.symmetric_operator = solver_.symmetric;
+    data.strong_threshold = solver_.amg_strong_threshold;
+    PETScWrappers::PreconditionBoomerAMG amg(tangent_, data);
+    if (solver_.type == "cg") {
+      PETScWrappers::SolverCG solver(control, comm_);
+      solver.solve(tangent_, increment_, residual_, amg);
+    } else {
+      PETScWrappers::SolverGMRES solver(control, comm_);
+      solver.solve(tangent_, increment_, residual_, amg);
+    }
+  }
+  // We solved K du = R; the Newton correction is -du.
+  increment_ *= -1.0;
+  zero_constraints_.distribute(increment_);
+  return control.last_step();
+}
+
+NewtonResult CosseratProblem::solve_step(double t) {
+  current_load_ = t;
+  make_constraints(t);
+  solution_ = converged_solution_;
+  constraints_.distribute(solution_);
+  solution_ghosted_ = solution_;
+
+  NewtonResult result;
+  double r0 = 0, last_correction = 0, step_change = 0;
+  PETScWrappers::MPI::Vector change(owned_, comm_);
+  for (unsigned int k = 0;; ++k) {
+    std::string failure;
+    if (!evaluate_model(failure)) {
+      result.failure = "constitutive failure in Newton iteration " + std::to_string(k) + ": " +
+                       failure;
+      return result;
+    }
+    assemble_system(true);
+    const double r = residual_.l2_norm();
+    if (k == 0)
+      r0 = result.initial_residual = r;
+    result.final_residual = r;
+    if (verbose_)
+      pcout_ << "    Newton " << std::setw(2) << k << ": |R| = " << std::scientific
+             << std::setprecision(3) << r << ", |du| = " << last_correction
+             << std::defaultfloat << '\n';
+    if (!std::isfinite(r)) {
+      result.failure = "residual is not finite in Newton iteration " + std::to_string(k);
+      return result;
+    }
+    const bool tiny = r <= newton_.absolute_residual;
+    if (k == 0 && tiny) {
+      result.converged = true;
+      return result;
+    }
+    if (k > 0) {
+      const bool linear = r <= newton_.linear_tolerance * r0;
+      const bool residual_ok = r <= newton_.residual_tolerance * r0;
+      const bool increment_ok = last_correction <= newton_.increment_tolerance * step_change;
+      if (tiny || linear || (residual_ok && increment_ok)) {
+        result.converged = true;
+        result.iterations = k;
+        return result;
+      }
+      if (r > newton_.divergence_factor * r0) {
+        result.failure = "Newton diverged: |R| grew from " + std::to_string(r0) + " to " +
+                         std::to_string(r) + " in " + std::to_string(k) + " iterations";
+        return result;
+      }
+    }
+    if (k == newton_.max_iterations) {
+      std::ostringstream s;
+      s << "Newton did not converge in " << k << " iterations (|R| = " << r
+        << ", |R_0| = " << r0 << ")";
+      result.failure = s.str();
+      return result;
+    }
+    try {
+      result.linear_iterations += solve_linear_system();
+    } catch (const std::exception& e) {
+      result.failure = std::string("linear solver failed: ") + e.what();
+      return result;
+    }
+    solution_ += increment_;
+    last_correction = increment_.l2_norm();
+    change = solution_;
+    change -= converged_solution_;
+    step_change = change.l2_norm();
+    solution_ghosted_ = solution_;
+  }
+}
+
+void CosseratProblem::accept_step() {
+  model_.commit();
+  converged_solution_ = solution_;
+}
+
+void CosseratProblem::reject_step() {
+  model_.revert();
+  solution_ = converged_solution_;
+  solution_ghosted_ = solution_;
+}
+
+double CosseratProblem::boundary_reaction(types::boundary_id id, unsigned int component) const {
+  ComponentMask mask(3, false);
+  mask.set(component, true);
+  const IndexSet dofs = DoFTools::extract_boundary_dofs(dof_handler_, mask, {id});
+  double sum = 0;
+  for (const auto i : dofs)
+    if (owned_.is_element(i))
+      sum += unconstrained_residual_(i);
+  return Utilities::MPI::sum(sum, comm_);
+}
+
+std::pair<double, double>
+CosseratProblem::l2_errors(const Function<2>& exact, std::pair<double, double>* exact_norms) const {
+  const QGauss<2> quadrature(fe_.degree + 2);
+  const ComponentSelectFunction<2> u_mask(std::make_pair(0u, 2u), 3);
+  const ComponentSelectFunction<2> phi_mask(2, 3);
+  auto norm = [&](const PETScWrappers::MPI::Vector& v, const ComponentSelectFunction<2>& mask) {
+    Vector<float> cellwise(tria_.n_active_cells());
+    VectorTools::integrate_difference(mapping_, dof_handler_, v, exact, cellwise, quadrature,
+                                      VectorTools::L2_norm, &mask);
+    return VectorTools::compute_global_error(tria_, cellwise, VectorTools::L2_norm);
+  };
+  if (exact_norms) {
+    PETScWrappers::MPI::Vector zero(owned_, relevant_, comm_);
+    *exact_norms = {norm(zero, u_mask), norm(zero, phi_mask)};
+  }
+  return {norm(solution_ghosted_, u_mask), norm(solution_ghosted_, phi_mask)};
+}
+
+} // namespace cosmic::macro

@@ -1,0 +1,73 @@
+#include "cosmic/macro/load_stepping.h"
+
+#include <deal.II/base/timer.h>
+
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::macro {
+
+void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& params,
+                   bool solve_initial_state, const StepCallback& on_converged_step) {
+  auto& out = problem.pcout();
+  dealii::Timer clock(problem.communicator(), true);
+  const double nominal = 1.0 / params.n_steps;
+  double t = 0, dt = nominal;
+  unsigned int step = 0;
+
+  auto attempt = [&](double t_try, unsigned int& cutbacks) {
+    while (true) {
+      NewtonResult r = problem.solve_step(t_try);
+      if (r.converged)
+        return r;
+      problem.reject_step();
+      if (cutbacks == params.max_cutbacks || t_try - t <= 0) {
+        std::ostringstream s;
+        s << "load step " << step << " (load factor " << t_try << ") failed after "
+          << cutbacks << " cutbacks: " << r.failure;
+        throw std::runtime_error(s.str());
+      }
+      ++cutbacks;
+      dt *= 0.5;
+      out << "  step " << step << " rejected (" << r.failure << "); cutting back to load factor "
+          << t + dt << '\n';
+      t_try = t + dt;
+    }
+  };
+
+  auto report = [&](double t_new, const NewtonResult& r, unsigned int cutbacks) {
+    problem.accept_step();
+    const double used = clock.wall_time();
+    const double left = t_new > 0 ? used * (1.0 - t_new) / t_new : 0.0;
+    out << "Step " << std::setw(4) << step << "  t = " << std::setw(8) << t_new
+        << "  Newton its " << r.iterations << " (linear " << r.linear_iterations << ")"
+        << "  cutbacks " << cutbacks << "  |R| " << std::scientific << std::setprecision(2)
+        << r.final_residual << std::defaultfloat << std::setprecision(4) << "  time "
+        << used << " s, left ~" << left << " s\n";
+    on_converged_step(LoadStepInfo{step, t_new, r, cutbacks});
+  };
+
+  if (solve_initial_state) {
+    unsigned int cutbacks = 0;
+    // At t = 0 there is nothing to cut back: a failure is reported at once.
+    const NewtonResult r = problem.solve_step(0.0);
+    if (!r.converged)
+      throw std::runtime_error("initial state (load factor 0) failed: " + r.failure);
+    report(0.0, r, cutbacks);
+  }
+  while (t < 1.0 - 1e-12) {
+    ++step;
+    unsigned int cutbacks = 0;
+    dt = std::min(dt, 1.0 - t);
+    const NewtonResult r = attempt(t + dt, cutbacks);
+    t += dt;
+    if (1.0 - t < 1e-12)
+      t = 1.0;
+    report(t, r, cutbacks);
+    dt = std::min(2 * dt, nominal);
+  }
+}
+
+} // namespace cosmic::macro

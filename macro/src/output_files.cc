@@ -1,0 +1,42 @@
+#include "cosmic/macro/output_files.h"
+
+#include <deal.II/base/mpi.h>
+
+#include <fstream>
+#include <stdexcept>
+
+namespace cosmic::macro {
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.close();
+    if (!out)
+      throw std::runtime_error("cannot write output file '" + tmp.string() + "'");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm) {
+  std::string error;
+  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::path dir(directory);
+    if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+      error = "output path '" + directory + "' exists and is not a folder";
+    else if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !overwrite)
+      error = "output folder '" + directory +
+              "' exists and is not empty; refusing to overwrite earlier results (set "
+              "Output/Overwrite = true, pass --overwrite, or choose another folder)";
+    else if (!fs::create_directories(dir, ec) && ec)
+      error = "cannot create output folder '" + directory + "': " + ec.message();
+  }
+  error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+  if (!error.empty())
+    throw std::runtime_error(error);
+}
+
+} // namespace cosmic::macro

@@ -1,0 +1,135 @@
+#include "cosmic/macro/parameters.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace cosmic::macro {
+
+using namespace dealii;
+
+void FiniteElementParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Finite element");
+  prm.declare_entry("Displacement degree", "2", Patterns::Integer(1, 4),
+                    "Polynomial degree of the Lagrange (FE_Q) displacement element [-].");
+  prm.declare_entry("Rotation degree", "1", Patterns::Integer(1, 4),
+                    "Polynomial degree of the Lagrange (FE_Q) micro-rotation element [-].");
+  prm.leave_subsection();
+}
+
+void FiniteElementParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Finite element");
+  displacement_degree = prm.get_integer("Displacement degree");
+  rotation_degree = prm.get_integer("Rotation degree");
+  prm.leave_subsection();
+}
+
+void NewtonParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Newton");
+  prm.declare_entry("Max iterations", "15", Patterns::Integer(1, 1000),
+                    "Newton iterations per load step before the step is cut back [-].");
+  prm.declare_entry("Residual tolerance", "1e-8", Patterns::Double(1e-16, 1.0),
+                    "Converged if |R_k| <= this * |R_0| (R_0: residual at the start of the "
+                    "step, after the new boundary values are imposed) [-] ...");
+  prm.declare_entry("Absolute residual", "1e-14", Patterns::Double(0.0, 1e300),
+                    "... or |R_k| <= this [N/m] ...");
+  prm.declare_entry("Increment tolerance", "1e-6", Patterns::Double(1e-16, 1.0),
+                    "... and the last correction |du_k| <= this * |Delta u| of the step [-].");
+  prm.declare_entry("Linear step tolerance", "1e-9", Patterns::Double(0.0, 1e-3),
+                    "A step with |R_k| <= this * |R_0| is converged whatever the increment "
+                    "(the Abaqus 'linear increment' rule), so a linear model converges in one "
+                    "iteration [-].");
+  prm.declare_entry("Divergence factor", "1e4", Patterns::Double(1.0, 1e300),
+                    "The iteration is declared divergent when |R_k| > this * |R_0| [-].");
+  prm.leave_subsection();
+}
+
+void NewtonParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Newton");
+  max_iterations = prm.get_integer("Max iterations");
+  residual_tolerance = prm.get_double("Residual tolerance");
+  absolute_residual = prm.get_double("Absolute residual");
+  increment_tolerance = prm.get_double("Increment tolerance");
+  linear_tolerance = prm.get_double("Linear step tolerance");
+  divergence_factor = prm.get_double("Divergence factor");
+  prm.leave_subsection();
+}
+
+void LinearSolverParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Linear solver");
+  prm.declare_entry("Type", "direct", Patterns::Selection("direct|cg|gmres"),
+                    "direct: MUMPS (PETSc), for small systems; cg or gmres: Krylov solver "
+                    "preconditioned by BoomerAMG (hypre), for large ones. cg needs a "
+                    "symmetric positive definite tangent.");
+  prm.declare_entry("Relative tolerance", "1e-11", Patterns::Double(1e-16, 1e-2),
+                    "Krylov solvers stop at |r| <= this * |b| [-].");
+  prm.declare_entry("Max iterations", "5000", Patterns::Integer(1, 1000000),
+                    "Krylov iterations before the solve is declared failed [-].");
+  prm.declare_entry("AMG strong threshold", "0.25", Patterns::Double(0.0, 1.0),
+                    "BoomerAMG strength threshold (0.25 is hypre's advice for 2D) [-].");
+  prm.declare_entry("Symmetric tangent", "true", Patterns::Bool(),
+                    "Whether the tangent is symmetric (true for the linear model): MUMPS "
+                    "uses LDL^T and BoomerAMG a symmetric smoother.");
+  prm.leave_subsection();
+}
+
+void LinearSolverParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Linear solver");
+  type = prm.get("Type");
+  relative_tolerance = prm.get_double("Relative tolerance");
+  max_iterations = prm.get_integer("Max iterations");
+  amg_strong_threshold = prm.get_double("AMG strong threshold");
+  symmetric = prm.get_bool("Symmetric tangent");
+  prm.leave_subsection();
+}
+
+void LoadSteppingParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Load stepping");
+  prm.declare_entry("Number of load steps", "10", Patterns::Integer(1, 100000),
+                    "Equal load increments from load factor 0 to 1 [-].");
+  prm.declare_entry("Max cutbacks", "8", Patterns::Integer(0, 50),
+                    "A failed step is halved and retried at most this many times in a row "
+                    "before the run stops with an error [-].");
+  prm.leave_subsection();
+}
+
+void LoadSteppingParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Load stepping");
+  n_steps = prm.get_integer("Number of load steps");
+  max_cutbacks = prm.get_integer("Max cutbacks");
+  prm.leave_subsection();
+}
+
+void OutputParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory", "output", Patterns::Anything(),
+                    "Folder for the CSV and ParaView files (relative to the working directory).");
+  prm.declare_entry("Overwrite", "false", Patterns::Bool(),
+                    "If false, the run refuses to start when the folder exists and is not "
+                    "empty, so earlier results are never overwritten silently.");
+  prm.declare_entry("ParaView interval", "1", Patterns::Integer(0, 100000),
+                    "Write .pvtu files every this many converged load steps (0: never) [-].");
+  prm.leave_subsection();
+}
+
+void OutputParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Output");
+  directory = prm.get("Directory");
+  overwrite = prm.get_bool("Overwrite");
+  vtu_interval = prm.get_integer("ParaView interval");
+  prm.leave_subsection();
+  if (directory.empty())
+    throw std::invalid_argument("Output/Directory must not be empty");
+}
+
+void read_parameter_file(ParameterHandler& prm, const std::string& file) {
+  if (!std::filesystem::exists(file))
+    throw std::runtime_error("parameter file '" + file + "' does not exist");
+  try {
+    prm.parse_input(file, "", /*skip_undefined=*/false, /*assert_mandatory=*/false);
+  } catch (const std::exception& e) {
+    // deal.II's messages name the line and the entry; add the file for context.
+    throw std::runtime_error("invalid parameter file '" + file + "':\n" + e.what());
+  }
+}
+
+} // namespace cosmic::macro
