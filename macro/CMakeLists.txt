@@ -14,6 +14,7 @@ target_compile_options(cosmic_dealii INTERFACE ${_cosmic_dealii_flags})
 add_library(cosmic_macro SHARED
   src/constitutive_model.cc
   src/linear_cosserat.cc
+  src/strain_limited_cosserat.cc
   src/tangent_check.cc
   src/parameters.cc
   src/exact_solutions.cc

@@ -1,0 +1,7 @@
+# Thin executables of the macro (Cosserat) model. Each ships a default .prm in this folder
+# and runs with no arguments.
+foreach(app macro_biaxial macro_convergence macro_benchmark)
+  add_executable(${app} ${app}.cc)
+  target_link_libraries(${app} PRIVATE cosmic::macro cosmic::warnings)
+  target_compile_definitions(${app} PRIVATE COSMIC_MACRO_APP_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,95 @@
+# Tests of the macro (deal.II Cosserat) layer. Registered as plain ctest entries, one per
+# gtest case (gtest_discover_tests would run MPI executables at build time, which fails as
+# root without the OMPI_* variables).
+set(_macro_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+
+add_executable(test_macro_constitutive test_constitutive.cc)
+target_link_libraries(test_macro_constitutive PRIVATE cosmic::macro GTest::gtest_main)
+
+add_executable(test_macro_fe test_exact_solutions.cc test_solver.cc mpi_main.cc)
+target_link_libraries(test_macro_fe PRIVATE cosmic::macro GTest::gtest)
+
+add_executable(test_macro_parallel test_parallel.cc mpi_main.cc)
+target_link_libraries(test_macro_parallel PRIVATE cosmic::macro GTest::gtest)
+
+function(cosmic_macro_gtest exe suite)
+  foreach(case IN LISTS ARGN)
+    add_test(NAME macro.${suite}.${case} COMMAND ${exe} --gtest_filter=${suite}.${case})
+    set_tests_properties(macro.${suite}.${case} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
+  endforeach()
+endfunction()
+
+cosmic_macro_gtest(test_macro_constitutive MacroConstitutive
+  RegistryKnowsModels LinearLawMatchesHandComputation InternalLengthGivesBendingModulus
+  InvalidConstantsAreRejected FiniteDifferenceTangentCheckPasses
+  FiniteDifferenceTangentCheckCatchesWrongTangent StrainLimitRaisesConstitutiveFailure)
+cosmic_macro_gtest(test_macro_fe MacroExact
+  ShearLayerStressFormula ShearLayerFiniteElementSolution PureBendingToRoundOff
+  BiaxialSmoothPlatensUniaxialStrainModulus BiaxialConfiningPressureOnly
+  BiaxialRoughPlatensAreStifferAndBalanced)
+cosmic_macro_gtest(test_macro_fe MacroSolver
+  ManufacturedSolutionConvergenceRates CutbackRecoversAndHistorySurvivesRejectedSteps
+  RunStopsWhenCutbacksAreExhausted)
+
+find_program(COSMIC_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+set(COSMIC_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe)
+add_test(NAME macro.parallel.np2
+  COMMAND ${COSMIC_MPIEXEC} ${COSMIC_MPIEXEC_FLAGS} -np 2 $<TARGET_FILE:test_macro_parallel>)
+set_tests_properties(macro.parallel.np2 PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 180
+  PROCESSORS 2)
+
+# Application tests (bad input, output safety, convergence-rate assertion) need the apps.
+if(TARGET macro_biaxial)
+  set(_apps_dir ${CMAKE_CURRENT_SOURCE_DIR}/apps)
+  set(_work ${CMAKE_CURRENT_BINARY_DIR}/app_runs)
+  file(MAKE_DIRECTORY ${_work})
+  # Runs COMMAND in WORK; EXPECT = success|failure; REGEX must match the output;
+  # optional FILE must exist afterwards and match FILE_REGEX.
+  function(cosmic_macro_app_test name expect regex)
+    cmake_parse_arguments(A "" "FILE;FILE_REGEX" "COMMAND" ${ARGN})
+    string(REPLACE ";" "|" _cmd "${A_COMMAND}")
+    add_test(NAME macro.app.${name}
+      COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DEXPECT=${expect} "-DREGEX=${regex}"
+              -DWORK=${_work} "-DFILE=${A_FILE}" "-DFILE_REGEX=${A_FILE_REGEX}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_app.cmake)
+    set_tests_properties(macro.app.${name} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
+  endfunction()
+
+  set(_bi $<TARGET_FILE:macro_biaxial>)
+  cosmic_macro_app_test(biaxial_small success "Step +3 +t = +1"
+    COMMAND ${_bi} ${_apps_dir}/biaxial_small.prm --overwrite
+    FILE biaxial_small/stress_strain.csv FILE_REGEX "^step,load_factor,eps22,T22")
+  set_tests_properties(macro.app.biaxial_small PROPERTIES FIXTURES_SETUP biaxial_small_out)
+  cosmic_macro_app_test(refuses_to_overwrite failure "refusing to overwrite"
+    COMMAND ${_bi} ${_apps_dir}/biaxial_small.prm)
+  set_tests_properties(macro.app.refuses_to_overwrite PROPERTIES
+    FIXTURES_REQUIRED biaxial_small_out)
+  cosmic_macro_app_test(biaxial_mpi2 success "2 MPI rank"
+    COMMAND ${COSMIC_MPIEXEC} ${COSMIC_MPIEXEC_FLAGS} -np 2 ${_bi}
+            ${_apps_dir}/biaxial_gmsh.prm --overwrite
+    FILE biaxial_gmsh/biaxial.pvd FILE_REGEX "biaxial_00002.pvtu")
+  cosmic_macro_app_test(bad_value failure "Shear modulus"
+    COMMAND ${_bi} ${_apps_dir}/bad_value.prm)
+  cosmic_macro_app_test(bad_entry failure "Shaer modulus"
+    COMMAND ${_bi} ${_apps_dir}/bad_entry.prm)
+  cosmic_macro_app_test(bad_selection failure "Platens"
+    COMMAND ${_bi} ${_apps_dir}/bad_selection.prm)
+  cosmic_macro_app_test(missing_prm failure "does not exist"
+    COMMAND ${_bi} ${_apps_dir}/no_such_file.prm)
+  cosmic_macro_app_test(missing_mesh failure "mesh file .*no_such_mesh.msh. does not exist"
+    COMMAND ${_bi} ${_apps_dir}/missing_mesh.prm)
+  cosmic_macro_app_test(malformed_mesh failure "cannot read gmsh mesh"
+    COMMAND ${_bi} ${_apps_dir}/malformed_mesh.prm)
+  cosmic_macro_app_test(degenerate_geometry failure "degenerate geometry"
+    COMMAND ${_bi} ${_apps_dir}/degenerate.prm)
+  # Fails at the strain limit part-way: non-zero exit, the converged steps stay on disk.
+  cosmic_macro_app_test(fails_part_way failure "strain limit exceeded"
+    COMMAND ${_bi} ${_apps_dir}/fails_part_way.prm --overwrite
+    FILE fails_part_way/stress_strain.csv FILE_REGEX "\n2,")
+endif()
+
+if(TARGET macro_convergence)
+  cosmic_macro_app_test(convergence_rates success "observed rates"
+    COMMAND $<TARGET_FILE:macro_convergence> ${_apps_dir}/convergence_small.prm --overwrite
+    FILE convergence_small/convergence.txt FILE_REGEX "L2\\(u\\)")
+endif()

@@ -1,0 +1,131 @@
+// Solver behaviour: convergence rates of the manufactured solution, and load-step cutbacks
+// with a stateful model whose history must survive rejected attempts.
+#include "cosmic/macro/biaxial_scenario.h"
+#include "cosmic/macro/convergence_study.h"
+#include "cosmic/macro/cosserat_problem.h"
+#include "cosmic/macro/linear_cosserat.h"
+#include "cosmic/macro/load_stepping.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace cosmic::macro;
+
+TEST(MacroSolver, ManufacturedSolutionConvergenceRates) {
+  // Q2/Q1 on 4, 8, 16 cells per side: expected L2 rates u ~ 3, phi ~ 2.
+  ConvergenceSettings settings;
+  settings.coarse_cells = 4;
+  settings.levels = 3;
+  const auto levels = run_convergence_study(MPI_COMM_WORLD, settings);
+  ASSERT_EQ(levels.size(), 3u);
+  for (const auto& l : levels)
+    EXPECT_EQ(l.newton_iterations, 1u);
+  const double rate_u = observed_rate(levels, 2, false);
+  const double rate_phi = observed_rate(levels, 2, true);
+  EXPECT_GT(rate_u, 2.8) << "L2 rate of u";
+  EXPECT_LT(rate_u, 3.3) << "L2 rate of u";
+  EXPECT_GT(rate_phi, 1.85) << "L2 rate of phi";
+  EXPECT_LT(rate_phi, 2.3) << "L2 rate of phi";
+  EXPECT_LT(levels.back().relative_u, 1e-3);
+}
+
+namespace {
+/// Linear law with history: the committed strain of every point. A trial whose strain
+/// differs from the committed one by more than `max_increment` anywhere is a constitutive
+/// failure, so large load steps must be cut back. Records every commit for inspection.
+class IncrementLimitedModel : public LinearCosserat {
+public:
+  IncrementLimitedModel(const CosseratElasticConstants& c, double max_increment)
+      : LinearCosserat(c), max_increment_(max_increment) {}
+  void initialize(std::size_t n) override {
+    committed_.assign(n, Tensor<2, 2>());
+    trial_ = committed_;
+  }
+  void evaluate(const ConstitutiveInputs& in, ConstitutiveOutputs& out) override {
+    for (std::size_t q = 0; q < in.size(); ++q) {
+      if ((in.strain[q] - committed_[q]).norm() > max_increment_)
+        throw ConstitutiveFailure("strain increment too large");
+      trial_[q] = in.strain[q];
+    }
+    LinearCosserat::evaluate(in, out);
+  }
+  void commit() override {
+    double largest = 0;
+    for (std::size_t q = 0; q < trial_.size(); ++q)
+      largest = std::max(largest, (trial_[q] - committed_[q]).norm());
+    committed_increments.push_back(largest);
+    committed_ = trial_;
+  }
+  void revert() override { trial_ = committed_; }
+  std::vector<double> committed_increments;
+
+private:
+  double max_increment_;
+  std::vector<Tensor<2, 2>> committed_, trial_;
+};
+
+BiaxialParameters smooth_specimen() {
+  BiaxialParameters bp;
+  bp.width = 1.0;
+  bp.height = 2.0;
+  bp.cells_x = 2;
+  bp.cells_y = 2;
+  bp.rough_platens = false;
+  bp.platen_displacement = -0.02; // eps22 = -0.01, homogeneous
+  return bp;
+}
+} // namespace
+
+TEST(MacroSolver, CutbackRecoversAndHistorySurvivesRejectedSteps) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialScenario scenario(smooth_specimen());
+  IncrementLimitedModel model(law, 0.003); // a full step (|dgamma| ~ 0.012) must fail
+  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, {}, {}, 0, false);
+  problem.setup();
+  LoadSteppingParameters steps;
+  steps.n_steps = 1;
+  steps.max_cutbacks = 5;
+  unsigned int total_cutbacks = 0, accepted = 0;
+  double last_t = -1;
+  run_load_path(problem, steps, false, [&](const LoadStepInfo& info) {
+    EXPECT_TRUE(info.newton.converged);
+    EXPECT_GT(info.load_factor, last_t);
+    last_t = info.load_factor;
+    total_cutbacks += info.cutbacks;
+    ++accepted;
+  });
+  EXPECT_DOUBLE_EQ(last_t, 1.0);
+  EXPECT_GT(total_cutbacks, 0u);
+  EXPECT_GE(accepted, 4u);
+  // Every committed state is an accepted one: its increment respects the limit, which it
+  // would not if a rejected trial had leaked into the history.
+  ASSERT_EQ(model.committed_increments.size(), accepted);
+  for (const double inc : model.committed_increments)
+    EXPECT_LE(inc, 0.003 + 1e-12);
+  // The end state is the linear-elastic one: T22 = E' eps22.
+  const double E_prime = 4 * law.mu * (law.lambda + law.mu) / (law.lambda + 2 * law.mu);
+  EXPECT_NEAR(problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width(),
+              E_prime * -0.01, 1e-9);
+}
+
+TEST(MacroSolver, RunStopsWhenCutbacksAreExhausted) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialScenario scenario(smooth_specimen());
+  IncrementLimitedModel model(law, 0.003);
+  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, {}, {}, 0, false);
+  problem.setup();
+  LoadSteppingParameters steps;
+  steps.n_steps = 1;
+  steps.max_cutbacks = 1; // 1/2 of the step is still too large
+  unsigned int accepted = 0;
+  try {
+    run_load_path(problem, steps, false, [&](const LoadStepInfo&) { ++accepted; });
+    FAIL() << "expected the run to stop";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("strain increment too large"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(accepted, 0u);
+  EXPECT_TRUE(model.committed_increments.empty()); // nothing unconverged was committed
+}
