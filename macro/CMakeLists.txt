@@ -3,6 +3,9 @@
 # deal.II's imported target carries no include directories or flags; collect them once in an
 # interface target (deal_ii_setup_target uses the plain target_link_libraries signature, which
 # cannot be mixed with the keyword one used here).
+if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+  include(${DEAL_II_TARGET_CONFIG}) # defines the imported targets deal.ii / deal.ii.g
+endif()
 add_library(cosmic_dealii INTERFACE)
 target_include_directories(cosmic_dealii SYSTEM INTERFACE ${DEAL_II_INCLUDE_DIRS})
 target_link_libraries(cosmic_dealii INTERFACE ${DEAL_II_TARGET_RELEASE})

@@ -55,9 +55,9 @@ void fill_convergence_table(const std::vector<ConvergenceLevel>& levels,
   table.set_precision("L2(u)", 4);
   table.set_precision("L2(phi)", 4);
   table.evaluate_convergence_rates("L2(u)", "cells/side",
-                                   dealii::ConvergenceTable::reduction_rate_log2, 2);
+                                   dealii::ConvergenceTable::reduction_rate_log2, 1);
   table.evaluate_convergence_rates("L2(phi)", "cells/side",
-                                   dealii::ConvergenceTable::reduction_rate_log2, 2);
+                                   dealii::ConvergenceTable::reduction_rate_log2, 1);
 }
 
 } // namespace cosmic::macro

@@ -126,6 +126,22 @@ void CosseratProblem::make_constraints(double t) {
   zero_constraints_.close();
 }
 
+void CosseratProblem::make_increment_constraints() {
+  // For a line u_i = sum_j a_ij u_j + b_i(t), the correction from the converged state
+  // u_old obeys du_i = sum_j a_ij du_j + b_i(t) - (u_old_i - sum_j a_ij u_old_j).
+  increment_constraints_.clear();
+  increment_constraints_.reinit(relevant_);
+  for (const auto& line : constraints_.get_lines()) {
+    double b = line.inhomogeneity - solution_ghosted_(line.index);
+    for (const auto& [j, a] : line.entries)
+      b += a * solution_ghosted_(j);
+    increment_constraints_.add_line(line.index);
+    increment_constraints_.add_entries(line.index, line.entries);
+    increment_constraints_.set_inhomogeneity(line.index, b);
+  }
+  increment_constraints_.close();
+}
+
 bool CosseratProblem::evaluate_model(std::string& failure) {
   {
     TimerOutput::Scope scope(timer_, "assembly");
@@ -161,7 +177,8 @@ bool CosseratProblem::evaluate_model(std::string& failure) {
   return !any_failure;
 }
 
-void CosseratProblem::assemble_system(bool with_matrix) {
+void CosseratProblem::assemble_system(bool with_matrix,
+                                      const AffineConstraints<double>& constraints) {
   TimerOutput::Scope scope(timer_, "assembly");
   if (with_matrix)
     tangent_ = 0;
@@ -266,12 +283,15 @@ void CosseratProblem::assemble_system(bool with_matrix) {
       }
 
     cell->get_dof_indices(dof_indices);
-    if (with_matrix)
-      zero_constraints_.distribute_local_to_global(cell_matrix, cell_residual, dof_indices,
-                                                   tangent_, residual_);
-    else
-      zero_constraints_.distribute_local_to_global(cell_residual, dof_indices, residual_);
     unconstrained_residual_.add(dof_indices, cell_residual);
+    // The Newton right-hand side is -R: with inhomogeneous constraints, condensation then
+    // gives K_ff du_f = -R_f - K_fc du_c, the correct sign for the prescribed increment du_c.
+    cell_residual *= -1.0;
+    if (with_matrix)
+      constraints.distribute_local_to_global(cell_matrix, cell_residual, dof_indices, tangent_,
+                                             residual_);
+    else
+      constraints.distribute_local_to_global(cell_residual, dof_indices, residual_);
   }
   if (with_matrix)
     tangent_.compress(VectorOperation::add);
@@ -283,11 +303,15 @@ bool CosseratProblem::assemble(bool with_matrix) {
   std::string failure;
   if (!evaluate_model(failure))
     return false;
-  assemble_system(with_matrix);
+  assemble_system(with_matrix, zero_constraints_);
   return true;
 }
 
 unsigned int CosseratProblem::solve_linear_system() {
+  return solve_linear_system(zero_constraints_);
+}
+
+unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double>& constraints) {
   TimerOutput::Scope scope(timer_, "linear solve");
   SolverControl control(solver_.max_iterations,
                         solver_.relative_tolerance * residual_.l2_norm());
@@ -309,9 +333,7 @@ unsigned int CosseratProblem::solve_linear_system() {
       solver.solve(tangent_, increment_, residual_, amg);
     }
   }
-  // We solved K du = R; the Newton correction is -du.
-  increment_ *= -1.0;
-  zero_constraints_.distribute(increment_);
+  constraints.distribute(increment_);
   return control.last_step();
 }
 
@@ -319,8 +341,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
   current_load_ = t;
   make_constraints(t);
   solution_ = converged_solution_;
-  constraints_.distribute(solution_);
   solution_ghosted_ = solution_;
+  make_increment_constraints();
 
   NewtonResult result;
   double r0 = 0, last_correction = 0, step_change = 0;
@@ -332,7 +354,10 @@ NewtonResult CosseratProblem::solve_step(double t) {
                        failure;
       return result;
     }
-    assemble_system(true);
+    // Iteration 0 linearises about the converged state and carries the increment of the
+    // boundary values in its constraints; r0 then measures the whole load increment.
+    const auto& constraints = k == 0 ? increment_constraints_ : zero_constraints_;
+    assemble_system(true, constraints);
     const double r = residual_.l2_norm();
     if (k == 0)
       r0 = result.initial_residual = r;
@@ -373,7 +398,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
       return result;
     }
     try {
-      result.linear_iterations += solve_linear_system();
+      result.linear_iterations += solve_linear_system(constraints);
     } catch (const std::exception& e) {
       result.failure = std::string("linear solver failed: ") + e.what();
       return result;

@@ -28,7 +28,8 @@ cosmic_macro_gtest(test_macro_fe MacroExact
   BiaxialSmoothPlatensUniaxialStrainModulus BiaxialConfiningPressureOnly
   BiaxialRoughPlatensAreStifferAndBalanced)
 cosmic_macro_gtest(test_macro_fe MacroSolver
-  ManufacturedSolutionConvergenceRates CutbackRecoversAndHistorySurvivesRejectedSteps
+  ManufacturedRatesQ2Q1Decoupled ManufacturedRatesQ2Q1Coupled ManufacturedRatesQ2Q2Coupled
+  CutbackRecoversAndHistorySurvivesRejectedSteps
   RunStopsWhenCutbacksAreExhausted)
 
 find_program(COSMIC_MPIEXEC NAMES mpiexec mpirun REQUIRED)

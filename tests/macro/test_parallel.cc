@@ -20,12 +20,12 @@ using namespace cosmic::macro;
 namespace {
 using Key = std::array<long long, 3>; // (x, y) rounded to 1e-9, component
 
-struct Run {
+struct Solution {
   std::map<Key, double> values; ///< gathered on rank 0 of the communicator
   double T22 = 0;
 };
 
-Run solve(MPI_Comm comm, const std::string& solver_type) {
+Solution solve(MPI_Comm comm, const std::string& solver_type) {
   BiaxialParameters bp;
   bp.cells_x = 4;
   bp.cells_y = 8;
@@ -50,7 +50,7 @@ Run solve(MPI_Comm comm, const std::string& solver_type) {
     EXPECT_TRUE(r.converged) << r.failure;
     problem.accept_step();
   }
-  Run run;
+  Solution run;
   run.T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
 
   std::map<dealii::types::global_dof_index, dealii::Point<2>> points;
@@ -78,7 +78,7 @@ Run solve(MPI_Comm comm, const std::string& solver_type) {
   return run;
 }
 
-double max_relative_difference(const Run& a, const Run& b) {
+double max_relative_difference(const Solution& a, const Solution& b) {
   EXPECT_EQ(a.values.size(), b.values.size());
   double scale[3] = {0, 0, 0};
   for (const auto& [key, value] : a.values)
@@ -97,10 +97,10 @@ double max_relative_difference(const Run& a, const Run& b) {
 TEST(MacroParallel, OneRankEqualsTwoRanks) {
   const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   ASSERT_EQ(n_ranks, 2u) << "run this test with mpirun -np 2";
-  const Run distributed = solve(MPI_COMM_WORLD, "direct");
+  const Solution distributed = solve(MPI_COMM_WORLD, "direct");
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
   if (root) {
-    const Run serial = solve(MPI_COMM_SELF, "direct");
+    const Solution serial = solve(MPI_COMM_SELF, "direct");
     EXPECT_LT(max_relative_difference(serial, distributed), 1e-10);
     EXPECT_NEAR(serial.T22, distributed.T22, 1e-10 * std::abs(serial.T22));
     EXPECT_LT(serial.T22, 0.0); // compression
@@ -110,9 +110,9 @@ TEST(MacroParallel, OneRankEqualsTwoRanks) {
 
 TEST(MacroParallel, IterativeSolverMatchesDirect) {
   // CG + BoomerAMG on 2 ranks against MUMPS on 2 ranks, at the Krylov tolerance.
-  const Run direct = solve(MPI_COMM_WORLD, "direct");
-  const Run cg = solve(MPI_COMM_WORLD, "cg");
-  const Run gmres = solve(MPI_COMM_WORLD, "gmres");
+  const Solution direct = solve(MPI_COMM_WORLD, "direct");
+  const Solution cg = solve(MPI_COMM_WORLD, "cg");
+  const Solution gmres = solve(MPI_COMM_WORLD, "gmres");
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
     EXPECT_LT(max_relative_difference(direct, cg), 1e-8);
     EXPECT_LT(max_relative_difference(direct, gmres), 1e-8);

@@ -12,22 +12,43 @@
 
 using namespace cosmic::macro;
 
-TEST(MacroSolver, ManufacturedSolutionConvergenceRates) {
-  // Q2/Q1 on 4, 8, 16 cells per side: expected L2 rates u ~ 3, phi ~ 2.
+namespace {
+/// L2 rates of u and phi between 8 and 16 cells per side of the manufactured solution.
+std::pair<double, double> manufactured_rates(unsigned int p, unsigned int q, double mu_c) {
   ConvergenceSettings settings;
-  settings.coarse_cells = 4;
-  settings.levels = 3;
+  settings.law = CosseratElasticConstants{1.0, 1.0, mu_c, 1.0};
+  settings.fe = FiniteElementParameters{p, q};
+  settings.coarse_cells = 8;
+  settings.levels = 2;
   const auto levels = run_convergence_study(MPI_COMM_WORLD, settings);
-  ASSERT_EQ(levels.size(), 3u);
   for (const auto& l : levels)
     EXPECT_EQ(l.newton_iterations, 1u);
-  const double rate_u = observed_rate(levels, 2, false);
-  const double rate_phi = observed_rate(levels, 2, true);
-  EXPECT_GT(rate_u, 2.8) << "L2 rate of u";
-  EXPECT_LT(rate_u, 3.3) << "L2 rate of u";
-  EXPECT_GT(rate_phi, 1.85) << "L2 rate of phi";
-  EXPECT_LT(rate_phi, 2.3) << "L2 rate of phi";
   EXPECT_LT(levels.back().relative_u, 1e-3);
+  return {observed_rate(levels, 1, false), observed_rate(levels, 1, true)};
+}
+} // namespace
+
+// Expected L2 rates (docs/macro.md): Q2/Q1 gives phi ~ 2 and u ~ 3 when u and phi are
+// decoupled (mu_c = 0); with mu_c > 0 the O(h^2) error of the Q1 rotation feeds the
+// displacement through the couple term 2 mu_c eps_ij phi_,j, so u drops to ~ 2; Q2/Q2 restores
+// u ~ 3, phi ~ 3. All three are asserted: a wrong body couple or tangent breaks them.
+TEST(MacroSolver, ManufacturedRatesQ2Q1Decoupled) {
+  const auto [u, phi] = manufactured_rates(2, 1, 0.0);
+  EXPECT_NEAR(u, 3.0, 0.15);
+  EXPECT_NEAR(phi, 2.0, 0.15);
+}
+
+TEST(MacroSolver, ManufacturedRatesQ2Q1Coupled) {
+  const auto [u, phi] = manufactured_rates(2, 1, 0.5);
+  EXPECT_GT(u, 1.9);
+  EXPECT_LT(u, 2.4);
+  EXPECT_NEAR(phi, 2.0, 0.15);
+}
+
+TEST(MacroSolver, ManufacturedRatesQ2Q2Coupled) {
+  const auto [u, phi] = manufactured_rates(2, 2, 0.5);
+  EXPECT_NEAR(u, 3.0, 0.15);
+  EXPECT_NEAR(phi, 3.0, 0.15);
 }
 
 namespace {

@@ -105,8 +105,10 @@ public:
 
 private:
   void make_constraints(double t);
+  void make_increment_constraints();
   bool evaluate_model(std::string& failure);
-  void assemble_system(bool with_matrix);
+  void assemble_system(bool with_matrix, const dealii::AffineConstraints<double>& constraints);
+  unsigned int solve_linear_system(const dealii::AffineConstraints<double>& constraints);
 
   MPI_Comm comm_;
   const Scenario& scenario_;
@@ -127,9 +129,12 @@ private:
   dealii::IndexSet owned_, relevant_;
   dealii::AffineConstraints<double> constraints_;      ///< with the boundary values of t
   dealii::AffineConstraints<double> zero_constraints_; ///< same DoFs, homogeneous
+  /// Same DoFs, inhomogeneity = boundary value of t minus the converged solution: the
+  /// first Newton correction of a step spreads the new boundary values through the tangent.
+  dealii::AffineConstraints<double> increment_constraints_;
 
   dealii::PETScWrappers::MPI::SparseMatrix tangent_;
-  dealii::PETScWrappers::MPI::Vector residual_;            ///< constrained entries zero
+  dealii::PETScWrappers::MPI::Vector residual_; ///< -R, the Newton right-hand side
   dealii::PETScWrappers::MPI::Vector unconstrained_residual_; ///< f_int - f_ext, all DoFs
   dealii::PETScWrappers::MPI::Vector solution_;            ///< owned
   dealii::PETScWrappers::MPI::Vector solution_ghosted_;
