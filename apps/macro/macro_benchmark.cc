@@ -1,15 +1,15 @@
 // macro_benchmark: assembly and solve time per DoF of the Cosserat model (not a test).
 //   mpirun -np N macro_benchmark [cells_per_side=150] [solver=cg|gmres|direct] [repeats=3]
+//                                [amg_strong_threshold=0.7] [amg_aggressive_levels=0]
 // A unit square specimen (rough platens, confining pressure, compression) with Q2/Q1;
 // 150 cells per side give 203,103 DoFs. Prints one line of figures per run.
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
 
+#include <algorithm>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
-
-#include <algorithm>
 #include <iostream>
 #include <string>
 
@@ -25,6 +25,10 @@ int run(int argc, char** argv) {
   if (solver.type != "cg" && solver.type != "gmres" && solver.type != "direct")
     throw std::invalid_argument("solver must be cg, gmres or direct");
   const unsigned int repeats = argc > 3 ? std::stoul(argv[3]) : 3;
+  if (argc > 4)
+    solver.amg_strong_threshold = std::stod(argv[4]);
+  if (argc > 5)
+    solver.amg_aggressive_levels = std::stoul(argv[5]);
 
   BiaxialParameters bp;
   bp.width = bp.height = 1.0;
@@ -56,14 +60,13 @@ int run(int argc, char** argv) {
   const double solve = dealii::Utilities::MPI::max(after.solve - before.solve, comm);
   const double ndofs = problem.n_dofs();
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-    std::cout << "ranks " << dealii::Utilities::MPI::n_mpi_processes(comm) << "  cells "
-              << n * n << "  DoFs " << problem.n_dofs() << "  solver " << solver.type
-              << "\n  setup " << setup << " s\n  assembly (residual + tangent, best of "
-              << repeats << ") " << assembly << " s = " << 1e6 * assembly / ndofs
-              << " us/DoF\n  linear solve " << solve << " s = " << 1e6 * solve / ndofs
-              << " us/DoF (" << result.linear_iterations << " Krylov iterations, "
-              << result.iterations << " Newton)\n  Newton step total " << newton_time
-              << " s\n";
+    std::cout << "ranks " << dealii::Utilities::MPI::n_mpi_processes(comm) << "  cells " << n * n
+              << "  DoFs " << problem.n_dofs() << "  solver " << solver.type << "\n  setup "
+              << setup << " s\n  assembly (residual + tangent, best of " << repeats << ") "
+              << assembly << " s = " << 1e6 * assembly / ndofs << " us/DoF\n  linear solve "
+              << solve << " s = " << 1e6 * solve / ndofs << " us/DoF (" << result.linear_iterations
+              << " Krylov iterations, " << result.iterations << " Newton)\n  Newton step total "
+              << newton_time << " s\n";
   return 0;
 }
 } // namespace

@@ -3,7 +3,6 @@
 // Writes <Output/Directory>/stress_strain.csv (T22 from the platen reactions against eps22,
 // compression negative), biaxial.pvd + .pvtu/.vtu fields, and parameters.prm (as used).
 #include "app_common.h"
-
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/constitutive_model.h"
 #include "cosmic/macro/cosserat_problem.h"
@@ -13,7 +12,6 @@
 #include "cosmic/macro/parameters.h"
 
 #include <deal.II/base/mpi.h>
-
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -61,8 +59,7 @@ int run(int argc, char** argv) {
   auto model = ModelFactory::create(prm);
 
   BiaxialScenario scenario(specimen);
-  CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
-                          specimen.global_refinements);
+  CosseratProblem problem(comm, scenario, *model, fe, newton, solver, specimen.global_refinements);
   // Build (and check) the mesh before touching the output folder, so bad input leaves the
   // file system alone.
   problem.setup();

@@ -4,14 +4,12 @@
 // minimum rates are > 0, exits non-zero when the observed rates on the finest pair of meshes
 // fall below them.
 #include "app_common.h"
-
 #include "cosmic/macro/convergence_study.h"
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
 
 #include <deal.II/base/mpi.h>
-
 #include <iostream>
 #include <sstream>
 
@@ -70,16 +68,15 @@ int run(int argc, char** argv) {
   fill_convergence_table(levels, table);
   std::ostringstream text;
   text << "# Manufactured solution on the unit square, Q" << s.fe.displacement_degree << "/Q"
-       << s.fe.rotation_degree << ", lambda " << s.law.lambda << ", mu " << s.law.mu
-       << ", mu_c " << s.law.mu_c << ", B " << s.law.B << "\n";
+       << s.fe.rotation_degree << ", lambda " << s.law.lambda << ", mu " << s.law.mu << ", mu_c "
+       << s.law.mu_c << ", B " << s.law.B << "\n";
   table.write_text(text);
   const double rate_u = observed_rate(levels, levels.size() - 1, false);
   const double rate_phi = observed_rate(levels, levels.size() - 1, true);
   text << "observed rates on the finest pair: u " << rate_u << ", phi " << rate_phi << "\n";
   if (root) {
     std::cout << text.str();
-    write_file_atomically(std::filesystem::path(output.directory) / "convergence.txt",
-                          text.str());
+    write_file_atomically(std::filesystem::path(output.directory) / "convergence.txt", text.str());
   }
   if ((min_u > 0 && !(rate_u >= min_u)) || (min_phi > 0 && !(rate_phi >= min_phi)))
     throw std::runtime_error("convergence rates below the required minimum (u " +

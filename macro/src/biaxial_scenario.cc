@@ -1,13 +1,12 @@
 #include "cosmic/macro/biaxial_scenario.h"
 
+#include <cmath>
 #include <deal.II/base/function.h>
 #include <deal.II/fe/fe.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/numerics/vector_tools.h>
-
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -100,11 +99,13 @@ void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
   for (const auto& cell : tria.active_cell_iterators())
     if (!(cell->measure() > 0))
       throw std::runtime_error("degenerate geometry: cell " + std::to_string(cell->index()) +
-                               " at " + [&] {
+                               " at " +
+                               [&] {
                                  std::ostringstream s;
                                  s << cell->center();
                                  return s.str();
-                               }() + " has non-positive area");
+                               }() +
+                               " has non-positive area");
 
   const auto box = GridTools::compute_bounding_box(tria);
   const Point<2> lo = box.get_boundary_points().first, hi = box.get_boundary_points().second;

@@ -1,8 +1,7 @@
 #include "cosmic/macro/constitutive_model.h"
 
-#include <deal.II/base/exceptions.h>
-
 #include <cctype>
+#include <deal.II/base/exceptions.h>
 
 namespace cosmic::macro {
 
@@ -59,8 +58,8 @@ std::unique_ptr<ConstitutiveModel> ModelFactory::create(dealii::ParameterHandler
   auto it = registry().find(name);
   if (it == registry().end()) {
     prm.leave_subsection();
-    throw std::invalid_argument("unknown constitutive model '" + name + "' (available: " +
-                                pattern_names() + ")");
+    throw std::invalid_argument("unknown constitutive model '" + name +
+                                "' (available: " + pattern_names() + ")");
   }
   auto model = it->second.create();
   prm.enter_subsection(subsection_name(name));

@@ -8,17 +8,16 @@
 
 namespace cosmic::macro {
 
-std::vector<ConvergenceLevel> run_convergence_study(MPI_Comm comm,
-                                                    const ConvergenceSettings& settings,
-                                                    bool verbose) {
+std::vector<ConvergenceLevel>
+run_convergence_study(MPI_Comm comm, const ConvergenceSettings& settings, bool verbose) {
   auto field = std::make_shared<const TrigonometricField>();
   std::vector<ConvergenceLevel> levels;
   for (unsigned int k = 0; k < settings.levels; ++k) {
     const unsigned int n = settings.coarse_cells << k;
     ExactSolutionScenario scenario(field, settings.law, Point<2>(0, 0), Point<2>(1, 1), n, n);
     LinearCosserat model(settings.law);
-    CosseratProblem problem(comm, scenario, model, settings.fe, settings.newton, settings.solver,
-                            0, verbose);
+    CosseratProblem problem(comm, scenario, model, settings.fe, settings.newton, settings.solver, 0,
+                            verbose);
     problem.setup();
     const NewtonResult r = problem.solve_step(1.0);
     if (!r.converged)
@@ -27,8 +26,8 @@ std::vector<ConvergenceLevel> run_convergence_study(MPI_Comm comm,
     problem.accept_step();
     std::pair<double, double> norms;
     const auto [eu, ephi] = problem.l2_errors(ExactFunction(field), &norms);
-    levels.push_back({n, 1.0 / n, problem.n_dofs(), eu, ephi, eu / norms.first,
-                      ephi / norms.second, r.iterations});
+    levels.push_back({n, 1.0 / n, problem.n_dofs(), eu, ephi, eu / norms.first, ephi / norms.second,
+                      r.iterations});
   }
   return levels;
 }

@@ -1,5 +1,6 @@
 #include "cosmic/macro/cosserat_problem.h"
 
+#include <cmath>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -12,8 +13,6 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
-
-#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -34,21 +33,21 @@ Tensor<2, 2> cosserat_strain(const Tensor<2, 2>& grad_u, double phi) {
 }
 } // namespace
 
-CosseratProblem::CosseratProblem(MPI_Comm comm, const Scenario& scenario,
-                                 ConstitutiveModel& model, const FiniteElementParameters& fe,
-                                 const NewtonParameters& newton,
+CosseratProblem::CosseratProblem(MPI_Comm comm, const Scenario& scenario, ConstitutiveModel& model,
+                                 const FiniteElementParameters& fe, const NewtonParameters& newton,
                                  const LinearSolverParameters& solver,
                                  unsigned int global_refinements, bool verbose)
     : comm_(comm), scenario_(scenario), model_(model), newton_(newton), solver_(solver),
       global_refinements_(global_refinements),
-      pcout_(std::cout, Utilities::MPI::this_mpi_process(comm) == 0 && verbose),
-      verbose_(verbose), tria_(comm), fe_(FE_Q<2>(fe.displacement_degree), 2,
-                                          FE_Q<2>(fe.rotation_degree), 1),
+      pcout_(std::cout, Utilities::MPI::this_mpi_process(comm) == 0 && verbose), verbose_(verbose),
+      tria_(comm), fe_(FE_Q<2>(fe.displacement_degree), 2, FE_Q<2>(fe.rotation_degree), 1),
       mapping_(1), quadrature_(std::max(fe.displacement_degree, fe.rotation_degree) + 1),
       face_quadrature_(std::max(fe.displacement_degree, fe.rotation_degree) + 1),
       dof_handler_(tria_), timer_(comm, pcout_, TimerOutput::never, TimerOutput::wall_times) {}
 
-CosseratProblem::~CosseratProblem() { dof_handler_.clear(); }
+CosseratProblem::~CosseratProblem() {
+  dof_handler_.clear();
+}
 
 PhaseTimes CosseratProblem::phase_times() const {
   const auto t = timer_.get_summary_data(TimerOutput::total_wall_time);
@@ -189,8 +188,8 @@ void CosseratProblem::assemble_system(bool with_matrix,
                         update_values | update_gradients | update_JxW_values |
                             update_quadrature_points);
   FEFaceValues<2> fe_face_values(mapping_, fe_, face_quadrature_,
-                                 update_values | update_quadrature_points |
-                                     update_normal_vectors | update_JxW_values);
+                                 update_values | update_quadrature_points | update_normal_vectors |
+                                     update_JxW_values);
   const unsigned int n_dofs = fe_.n_dofs_per_cell();
   FullMatrix<double> cell_matrix(n_dofs, n_dofs);
   Vector<double> cell_residual(n_dofs);
@@ -313,8 +312,7 @@ unsigned int CosseratProblem::solve_linear_system() {
 
 unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double>& constraints) {
   TimerOutput::Scope scope(timer_, "linear solve");
-  SolverControl control(solver_.max_iterations,
-                        solver_.relative_tolerance * residual_.l2_norm());
+  SolverControl control(solver_.max_iterations, solver_.relative_tolerance * residual_.l2_norm());
   increment_ = 0;
   if (solver_.type == "direct") {
     PETScWrappers::SparseDirectMUMPS solver(control, comm_);
@@ -324,6 +322,7 @@ unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double
     PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
     data.symmetric_operator = solver_.symmetric;
     data.strong_threshold = solver_.amg_strong_threshold;
+    data.aggressive_coarsening_num_levels = solver_.amg_aggressive_levels;
     PETScWrappers::PreconditionBoomerAMG amg(tangent_, data);
     if (solver_.type == "cg") {
       PETScWrappers::SolverCG solver(control, comm_);
@@ -350,8 +349,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
   for (unsigned int k = 0;; ++k) {
     std::string failure;
     if (!evaluate_model(failure)) {
-      result.failure = "constitutive failure in Newton iteration " + std::to_string(k) + ": " +
-                       failure;
+      result.failure =
+          "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
       return result;
     }
     // Iteration 0 linearises about the converged state and carries the increment of the
@@ -364,8 +363,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
     result.final_residual = r;
     if (verbose_)
       pcout_ << "    Newton " << std::setw(2) << k << ": |R| = " << std::scientific
-             << std::setprecision(3) << r << ", |du| = " << last_correction
-             << std::defaultfloat << '\n';
+             << std::setprecision(3) << r << ", |du| = " << last_correction << std::defaultfloat
+             << '\n';
     if (!std::isfinite(r)) {
       result.failure = "residual is not finite in Newton iteration " + std::to_string(k);
       return result;
@@ -392,8 +391,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
     }
     if (k == newton_.max_iterations) {
       std::ostringstream s;
-      s << "Newton did not converge in " << k << " iterations (|R| = " << r
-        << ", |R_0| = " << r0 << ")";
+      s << "Newton did not converge in " << k << " iterations (|R| = " << r << ", |R_0| = " << r0
+        << ")";
       result.failure = s.str();
       return result;
     }
@@ -434,8 +433,8 @@ double CosseratProblem::boundary_reaction(types::boundary_id id, unsigned int co
   return Utilities::MPI::sum(sum, comm_);
 }
 
-std::pair<double, double>
-CosseratProblem::l2_errors(const Function<2>& exact, std::pair<double, double>* exact_norms) const {
+std::pair<double, double> CosseratProblem::l2_errors(const Function<2>& exact,
+                                                     std::pair<double, double>* exact_norms) const {
   const QGauss<2> quadrature(fe_.degree + 2);
   const ComponentSelectFunction<2> u_mask(std::make_pair(0u, 2u), 3);
   const ComponentSelectFunction<2> phi_mask(2, 3);

@@ -4,8 +4,8 @@
 
 namespace cosmic::macro {
 
-void ExactField::body_load(const CosseratElasticConstants& law, const Point<2>& x,
-                           Tensor<1, 2>& b, double& c) const {
+void ExactField::body_load(const CosseratElasticConstants& law, const Point<2>& x, Tensor<1, 2>& b,
+                           double& c) const {
   const Tensor<2, 2> H[2] = {hessian(x, 0), hessian(x, 1)};
   const Tensor<1, 2> g0 = gradient(x, 0), g1 = gradient(x, 1), gphi = gradient(x, 2);
   const Tensor<2, 2> Hphi = hessian(x, 2);
@@ -45,7 +45,8 @@ struct SineProduct {
   }
 };
 const double pi = M_PI;
-const SineProduct trig[3] = {{pi, 0.3, pi, 0.7}, {1.5 * pi, 1.0, pi, 0.2}, {pi, 0.5, 1.5 * pi, 0.1}};
+const SineProduct trig[3] = {
+    {pi, 0.3, pi, 0.7}, {1.5 * pi, 1.0, pi, 0.2}, {pi, 0.5, 1.5 * pi, 0.1}};
 } // namespace
 
 double TrigonometricField::value(const Point<2>& x, unsigned int c) const {

@@ -2,14 +2,13 @@
 
 #include "cosmic/macro/output_files.h"
 
+#include <cmath>
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
-
-#include <cmath>
 #include <sstream>
 
 namespace cosmic::macro {
@@ -23,9 +22,9 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
 
   // Cell averages of the quadrature-point data.
-  static const char* names[] = {"T_11",    "T_12",    "T_21",    "T_22",    "T_12-T_21_abs",
-                                "m_1",     "m_2",     "m_abs",   "gamma_11", "gamma_12",
-                                "gamma_21", "gamma_22", "kappa_1", "kappa_2", "rank"};
+  static const char* names[] = {"T_11",     "T_12",     "T_21",    "T_22",     "T_12-T_21_abs",
+                                "m_1",      "m_2",      "m_abs",   "gamma_11", "gamma_12",
+                                "gamma_21", "gamma_22", "kappa_1", "kappa_2",  "rank"};
   constexpr unsigned int n_fields = sizeof(names) / sizeof(names[0]);
   std::vector<Vector<float>> cell_data(n_fields, Vector<float>(tria.n_active_cells()));
   FEValues<2> fe_values(problem.mapping(), problem.fe(), problem.quadrature(), update_JxW_values);
@@ -44,9 +43,10 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
       const Tensor<1, 2>& m = out.couple_stress[p0 + q];
       const Tensor<2, 2>& g = in.strain[p0 + q];
       const Tensor<1, 2>& k = in.curvature[p0 + q];
-      const double v[n_fields - 1] = {T[0][0], T[0][1], T[1][0], T[1][1],
-                                      std::abs(T[0][1] - T[1][0]), m[0], m[1], m.norm(),
-                                      g[0][0], g[0][1], g[1][0], g[1][1], k[0], k[1]};
+      const double v[n_fields - 1] = {
+          T[0][0], T[0][1], T[1][0],  T[1][1], std::abs(T[0][1] - T[1][0]),
+          m[0],    m[1],    m.norm(), g[0][0], g[0][1],
+          g[1][0], g[1][1], k[0],     k[1]};
       for (unsigned int i = 0; i + 1 < n_fields; ++i)
         f[i] += w * v[i];
       area += w;

@@ -29,8 +29,9 @@ void LinearCosserat::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Couple modulus", "0.5", Double(0.0, 1e300),
                     "Cosserat couple modulus mu_c >= 0 [Pa]; it penalises the difference between "
                     "the micro-rotation phi and the continuum rotation.");
-  prm.declare_entry("Bending modulus", "0.02", Double(0.0, 1e300),
-                    "Bending modulus B >= 0 [Pa m^2], m = B kappa. Ignored if Internal length > 0.");
+  prm.declare_entry(
+      "Bending modulus", "0.02", Double(0.0, 1e300),
+      "Bending modulus B >= 0 [Pa m^2], m = B kappa. Ignored if Internal length > 0.");
   prm.declare_entry("Internal length", "0.0", Double(0.0, 1e300),
                     "Internal length l [m]. If > 0, the bending modulus is B = 2 mu l^2 "
                     "(this project's convention; some sources use 4 mu l^2).");

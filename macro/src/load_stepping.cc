@@ -1,8 +1,7 @@
 #include "cosmic/macro/load_stepping.h"
 
-#include <deal.II/base/timer.h>
-
 #include <algorithm>
+#include <deal.II/base/timer.h>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
@@ -25,8 +24,8 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
       problem.reject_step();
       if (cutbacks == params.max_cutbacks || t_try - t <= 0) {
         std::ostringstream s;
-        s << "load step " << step << " (load factor " << t_try << ") failed after "
-          << cutbacks << " cutbacks: " << r.failure;
+        s << "load step " << step << " (load factor " << t_try << ") failed after " << cutbacks
+          << " cutbacks: " << r.failure;
         throw std::runtime_error(s.str());
       }
       ++cutbacks;
@@ -41,11 +40,11 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     problem.accept_step();
     const double used = clock.wall_time();
     const double left = t_new > 0 ? used * (1.0 - t_new) / t_new : 0.0;
-    out << "Step " << std::setw(4) << step << "  t = " << std::setw(8) << t_new
-        << "  Newton its " << r.iterations << " (linear " << r.linear_iterations << ")"
+    out << "Step " << std::setw(4) << step << "  t = " << std::setw(8) << t_new << "  Newton its "
+        << r.iterations << " (linear " << r.linear_iterations << ")"
         << "  cutbacks " << cutbacks << "  |R| " << std::scientific << std::setprecision(2)
-        << r.final_residual << std::defaultfloat << std::setprecision(4) << "  time "
-        << used << " s, left ~" << left << " s\n";
+        << r.final_residual << std::defaultfloat << std::setprecision(4) << "  time " << used
+        << " s, left ~" << left << " s\n";
     on_converged_step(LoadStepInfo{step, t_new, r, cutbacks});
   };
 

@@ -1,7 +1,6 @@
 #include "cosmic/macro/output_files.h"
 
 #include <deal.II/base/mpi.h>
-
 #include <fstream>
 #include <stdexcept>
 

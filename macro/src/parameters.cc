@@ -64,8 +64,12 @@ void LinearSolverParameters::declare_parameters(ParameterHandler& prm) {
                     "Krylov solvers stop at |r| <= this * |b| [-].");
   prm.declare_entry("Max iterations", "5000", Patterns::Integer(1, 1000000),
                     "Krylov iterations before the solve is declared failed [-].");
-  prm.declare_entry("AMG strong threshold", "0.25", Patterns::Double(0.0, 1.0),
-                    "BoomerAMG strength threshold (0.25 is hypre's advice for 2D) [-].");
+  prm.declare_entry("AMG strong threshold", "0.7", Patterns::Double(0.0, 1.0),
+                    "BoomerAMG strength threshold [-]. hypre advises 0.25 for 2D Laplace-like "
+                    "problems; for this Q2/Q1 elasticity system 0.7 gave ~2x fewer iterations.");
+  prm.declare_entry("AMG aggressive coarsening levels", "0", Patterns::Integer(0, 10),
+                    "BoomerAMG levels with aggressive coarsening (lower setup cost and "
+                    "memory, more iterations) [-].");
   prm.declare_entry("Symmetric tangent", "true", Patterns::Bool(),
                     "Whether the tangent is symmetric (true for the linear model): MUMPS "
                     "uses LDL^T and BoomerAMG a symmetric smoother.");
@@ -78,6 +82,7 @@ void LinearSolverParameters::parse_parameters(ParameterHandler& prm) {
   relative_tolerance = prm.get_double("Relative tolerance");
   max_iterations = prm.get_integer("Max iterations");
   amg_strong_threshold = prm.get_double("AMG strong threshold");
+  amg_aggressive_levels = prm.get_integer("AMG aggressive coarsening levels");
   symmetric = prm.get_bool("Symmetric tangent");
   prm.leave_subsection();
 }

@@ -1,7 +1,7 @@
 # Tests of the macro (deal.II Cosserat) layer. Registered as plain ctest entries, one per
 # gtest case (gtest_discover_tests would run MPI executables at build time, which fails as
 # root without the OMPI_* variables).
-set(_macro_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+set(_macro_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OPENBLAS_NUM_THREADS=1")
 
 add_executable(test_macro_constitutive test_constitutive.cc)
 target_link_libraries(test_macro_constitutive PRIVATE cosmic::macro GTest::gtest_main)

@@ -1,6 +1,5 @@
 // gtest main for tests that need MPI and PETSc (initialised and finalised by deal.II).
 #include <deal.II/base/mpi.h>
-
 #include <gtest/gtest.h>
 
 int main(int argc, char** argv) {

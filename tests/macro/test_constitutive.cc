@@ -4,9 +4,8 @@
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/tangent_check.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace cosmic::macro;
 

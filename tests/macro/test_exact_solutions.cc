@@ -7,9 +7,8 @@
 #include "cosmic/macro/exact_solutions.h"
 #include "cosmic/macro/linear_cosserat.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -17,7 +16,9 @@
 using namespace cosmic::macro;
 
 namespace {
-FiniteElementParameters q2q1() { return FiniteElementParameters{2, 1}; }
+FiniteElementParameters q2q1() {
+  return FiniteElementParameters{2, 1};
+}
 
 /// Solves one load step at t = 1 and accepts it; asserts Newton converged.
 NewtonResult solve_once(CosseratProblem& problem) {
@@ -189,7 +190,7 @@ TEST(MacroExact, BiaxialRoughPlatensAreStifferAndBalanced) {
   const auto [top, bottom] = biaxial_T22(bp, law, 1);
   const double eps = -0.02 / 2.0;
   const double E_prime = 4 * law.mu * (law.lambda + law.mu) / (law.lambda + 2 * law.mu);
-  EXPECT_LT(top, E_prime * eps);                        // more compressive than smooth
-  EXPECT_GT(top, (law.lambda + 2 * law.mu) * eps);      // less than fully confined
-  EXPECT_NEAR(top, bottom, 1e-9 * std::abs(top));       // global vertical equilibrium
+  EXPECT_LT(top, E_prime * eps);                   // more compressive than smooth
+  EXPECT_GT(top, (law.lambda + 2 * law.mu) * eps); // less than fully confined
+  EXPECT_NEAR(top, bottom, 1e-9 * std::abs(top));  // global vertical equilibrium
 }

@@ -5,14 +5,12 @@
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
 
+#include <array>
+#include <cmath>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/mapping_q.h>
-
 #include <gtest/gtest.h>
-
-#include <array>
-#include <cmath>
 #include <map>
 
 using namespace cosmic::macro;

@@ -6,9 +6,8 @@
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/load_stepping.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+#include <gtest/gtest.h>
 
 using namespace cosmic::macro;
 

@@ -18,7 +18,6 @@
 #include "cosmic/macro/scenario.h"
 
 #include <deal.II/base/parameter_handler.h>
-
 #include <string>
 
 namespace cosmic::macro {
@@ -26,12 +25,12 @@ namespace cosmic::macro {
 struct BiaxialParameters {
   std::string mesh_source = "rectangle"; ///< rectangle | gmsh
   std::string mesh_file;
-  double width = 1.0, height = 2.0;  ///< [m]
+  double width = 1.0, height = 2.0; ///< [m]
   unsigned int cells_x = 5, cells_y = 10;
   unsigned int global_refinements = 0;
   bool rough_platens = true;
   bool fixed_platen_rotation = false;
-  double confining_pressure = 0.0; ///< p [Pa]
+  double confining_pressure = 0.0;    ///< p [Pa]
   double platen_displacement = -0.01; ///< final top displacement [m]
 
   /// `subsection Geometry` and `subsection Boundary conditions`.
@@ -48,9 +47,7 @@ public:
   void create_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
                                  dealii::AffineConstraints<double>& constraints) const override;
-  std::set<dealii::types::boundary_id> loaded_boundaries() const override {
-    return {left, right};
-  }
+  std::set<dealii::types::boundary_id> loaded_boundaries() const override { return {left, right}; }
   void boundary_load(dealii::types::boundary_id id, const dealii::Point<2>& x,
                      const dealii::Tensor<1, 2>& normal, double t, dealii::Tensor<1, 2>& traction,
                      double& couple_traction) const override;

@@ -27,7 +27,6 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
-
 #include <functional>
 #include <map>
 #include <memory>
@@ -44,7 +43,7 @@ using dealii::Tensor;
 struct ConstitutiveInputs {
   std::vector<Tensor<2, 2>> strain;    ///< gamma at each point
   std::vector<Tensor<1, 2>> curvature; ///< kappa at each point
-  std::vector<Point<2>> position;      ///< reference position of each point (for models that need it)
+  std::vector<Point<2>> position; ///< reference position of each point (for models that need it)
 
   void resize(std::size_t n) {
     strain.resize(n);
@@ -148,13 +147,13 @@ private:
  * subsection, which is already entered) and be default-constructible.
  * Put this inside the namespace of the model class, at the end of its .cc file.
  */
-#define COSMIC_REGISTER_CONSTITUTIVE_MODEL(classname, name, description)                          \
-  namespace {                                                                                     \
-  [[maybe_unused]] const bool cosmic_model_registered_##classname =                               \
-      ::cosmic::macro::ModelFactory::add(                                                         \
-          name, description,                                                                      \
-          []() -> std::unique_ptr<::cosmic::macro::ConstitutiveModel> {                           \
-            return std::make_unique<classname>();                                                 \
-          },                                                                                      \
-          [](dealii::ParameterHandler& prm) { classname::declare_parameters(prm); });             \
+#define COSMIC_REGISTER_CONSTITUTIVE_MODEL(classname, name, description)                           \
+  namespace {                                                                                      \
+  [[maybe_unused]] const bool cosmic_model_registered_##classname =                                \
+      ::cosmic::macro::ModelFactory::add(                                                          \
+          name, description,                                                                       \
+          []() -> std::unique_ptr<::cosmic::macro::ConstitutiveModel> {                            \
+            return std::make_unique<classname>();                                                  \
+          },                                                                                       \
+          [](dealii::ParameterHandler& prm) { classname::declare_parameters(prm); });              \
   }

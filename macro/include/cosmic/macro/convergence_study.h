@@ -10,9 +10,7 @@
 
 #include <deal.II/base/convergence_table.h>
 #include <deal.II/base/types.h>
-
 #include <mpi.h>
-
 #include <vector>
 
 namespace cosmic::macro {
@@ -30,14 +28,13 @@ struct ConvergenceLevel {
   unsigned int cells_per_side = 0;
   double h = 0;
   dealii::types::global_dof_index dofs = 0;
-  double error_u = 0, error_phi = 0;         ///< L2 errors
-  double relative_u = 0, relative_phi = 0;   ///< divided by the L2 norm of the exact field
+  double error_u = 0, error_phi = 0;       ///< L2 errors
+  double relative_u = 0, relative_phi = 0; ///< divided by the L2 norm of the exact field
   unsigned int newton_iterations = 0;
 };
 
-std::vector<ConvergenceLevel> run_convergence_study(MPI_Comm comm,
-                                                    const ConvergenceSettings& settings,
-                                                    bool verbose = false);
+std::vector<ConvergenceLevel>
+run_convergence_study(MPI_Comm comm, const ConvergenceSettings& settings, bool verbose = false);
 
 /// Observed order between levels k-1 and k: log(e_{k-1} / e_k) / log(h_{k-1} / h_k).
 double observed_rate(const std::vector<ConvergenceLevel>& levels, std::size_t k, bool rotation);

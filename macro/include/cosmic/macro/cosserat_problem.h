@@ -25,7 +25,6 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
-
 #include <memory>
 #include <string>
 
@@ -34,7 +33,7 @@ namespace cosmic::macro {
 /// Outcome of the Newton iteration of one load step.
 struct NewtonResult {
   bool converged = false;
-  unsigned int iterations = 0;       ///< number of tangent solves
+  unsigned int iterations = 0;        ///< number of tangent solves
   unsigned int linear_iterations = 0; ///< Krylov iterations summed over the step
   double initial_residual = 0;
   double final_residual = 0;
@@ -134,14 +133,14 @@ private:
   dealii::AffineConstraints<double> increment_constraints_;
 
   dealii::PETScWrappers::MPI::SparseMatrix tangent_;
-  dealii::PETScWrappers::MPI::Vector residual_; ///< -R, the Newton right-hand side
+  dealii::PETScWrappers::MPI::Vector residual_;               ///< -R, the Newton right-hand side
   dealii::PETScWrappers::MPI::Vector unconstrained_residual_; ///< f_int - f_ext, all DoFs
-  dealii::PETScWrappers::MPI::Vector solution_;            ///< owned
+  dealii::PETScWrappers::MPI::Vector solution_;               ///< owned
   dealii::PETScWrappers::MPI::Vector solution_ghosted_;
-  dealii::PETScWrappers::MPI::Vector converged_solution_;  ///< owned, last accepted
-  dealii::PETScWrappers::MPI::Vector increment_;           ///< owned
+  dealii::PETScWrappers::MPI::Vector converged_solution_; ///< owned, last accepted
+  dealii::PETScWrappers::MPI::Vector increment_;          ///< owned
 
-  double current_load_ = 0; ///< load factor of the step being solved
+  double current_load_ = 0;              ///< load factor of the step being solved
   std::vector<std::size_t> first_point_; ///< by active cell index
   ConstitutiveInputs inputs_;
   ConstitutiveOutputs outputs_;

@@ -12,7 +12,6 @@
 #include "cosmic/macro/linear_cosserat.h"
 
 #include <deal.II/base/function.h>
-
 #include <memory>
 
 namespace cosmic::macro {

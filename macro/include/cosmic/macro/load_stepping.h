@@ -19,9 +19,9 @@
 namespace cosmic::macro {
 
 struct LoadStepInfo {
-  unsigned int step = 0;   ///< 0 = initial state (load factor 0), then 1, 2, ...
-  double load_factor = 0;  ///< t in [0, 1]
-  NewtonResult newton;     ///< of the accepted attempt
+  unsigned int step = 0;     ///< 0 = initial state (load factor 0), then 1, 2, ...
+  double load_factor = 0;    ///< t in [0, 1]
+  NewtonResult newton;       ///< of the accepted attempt
   unsigned int cutbacks = 0; ///< rejected attempts before this step was accepted
 };
 

@@ -5,9 +5,8 @@
  * a temporary name and renamed, so a run that dies part-way leaves the files of its
  * converged steps complete and readable.
  */
-#include <mpi.h>
-
 #include <filesystem>
+#include <mpi.h>
 #include <string>
 
 namespace cosmic::macro {

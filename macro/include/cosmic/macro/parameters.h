@@ -6,7 +6,6 @@
  * Units: SI (m, Pa, N/m for forces per unit thickness; plane strain, unit thickness).
  */
 #include <deal.II/base/parameter_handler.h>
-
 #include <string>
 
 namespace cosmic::macro {
@@ -36,7 +35,8 @@ struct LinearSolverParameters {
   std::string type = "direct"; ///< direct (MUMPS) | cg | gmres (both with BoomerAMG)
   double relative_tolerance = 1e-11;
   unsigned int max_iterations = 5000;
-  double amg_strong_threshold = 0.25;
+  double amg_strong_threshold = 0.7;
+  unsigned int amg_aggressive_levels = 0;
   bool symmetric = true; ///< the tangent is symmetric (MUMPS LDL^T, AMG symmetric smoother)
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

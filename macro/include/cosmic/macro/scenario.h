@@ -14,7 +14,6 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
-
 #include <set>
 
 namespace cosmic::macro {
