@@ -1,8 +1,8 @@
 // macro_benchmark: assembly and solve time per DoF of the Cosserat model (not a test).
 //   mpirun -np N macro_benchmark [cells_per_side=150] [solver=cg|gmres|direct] [repeats=3]
-//                                [amg_strong_threshold=0.7] [amg_aggressive_levels=0]
+//                                [amg_strong_threshold=0.7] [amg_aggressive_levels=1]
 // A unit square specimen (rough platens, confining pressure, compression) with Q2/Q1;
-// 150 cells per side give 203,103 DoFs. Prints one line of figures per run.
+// 150 cells per side give 204,003 DoFs. Prints one line of figures per run.
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"

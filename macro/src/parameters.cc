@@ -67,7 +67,7 @@ void LinearSolverParameters::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("AMG strong threshold", "0.7", Patterns::Double(0.0, 1.0),
                     "BoomerAMG strength threshold [-]. hypre advises 0.25 for 2D Laplace-like "
                     "problems; for this Q2/Q1 elasticity system 0.7 gave ~2x fewer iterations.");
-  prm.declare_entry("AMG aggressive coarsening levels", "0", Patterns::Integer(0, 10),
+  prm.declare_entry("AMG aggressive coarsening levels", "1", Patterns::Integer(0, 10),
                     "BoomerAMG levels with aggressive coarsening (lower setup cost and "
                     "memory, more iterations) [-].");
   prm.declare_entry("Symmetric tangent", "true", Patterns::Bool(),

@@ -36,7 +36,7 @@ struct LinearSolverParameters {
   double relative_tolerance = 1e-11;
   unsigned int max_iterations = 5000;
   double amg_strong_threshold = 0.7;
-  unsigned int amg_aggressive_levels = 0;
+  unsigned int amg_aggressive_levels = 1;
   bool symmetric = true; ///< the tangent is symmetric (MUMPS LDL^T, AMG symmetric smoother)
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
