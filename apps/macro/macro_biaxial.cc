@@ -58,43 +58,56 @@ int run(int argc, char** argv) {
   output.overwrite = output.overwrite || cl.overwrite;
   auto model = ModelFactory::create(prm);
 
-  BiaxialScenario scenario(specimen);
-  CosseratProblem problem(comm, scenario, *model, fe, newton, solver, specimen.global_refinements);
-  // Build (and check) the mesh before touching the output folder, so bad input leaves the
-  // file system alone.
-  problem.setup();
-  prepare_output_directory(output.directory, output.overwrite, comm);
-  const std::filesystem::path dir(output.directory);
-  if (root) {
-    std::ostringstream used;
-    prm.print_parameters(used, dealii::ParameterHandler::PRM);
-    write_file_atomically(dir / "parameters.prm", used.str());
-  }
+  // The solver objects are destroyed before an error is reported, so that their destructors
+  // (TimerOutput's in particular) do not run during stack unwinding and the error message
+  // stays the last thing printed.
+  std::string error;
+  {
+    BiaxialScenario scenario(specimen);
+    CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
+                            specimen.global_refinements);
+    try {
+      // Build (and check) the mesh before touching the output folder, so bad input leaves the
+      // file system alone.
+      problem.setup();
+      prepare_output_directory(output.directory, output.overwrite, comm);
+      const std::filesystem::path dir(output.directory);
+      if (root) {
+        std::ostringstream used;
+        prm.print_parameters(used, dealii::ParameterHandler::PRM);
+        write_file_atomically(dir / "parameters.prm", used.str());
+      }
 
-  problem.pcout() << "Specimen " << scenario.width() << " m x " << scenario.height()
-                  << " m, model '" << model->name() << "', " << steps.n_steps
-                  << " load steps, solver " << solver.type << "\n";
-  FieldOutput fields(output.directory, "biaxial");
-  std::string csv = "step,load_factor,eps22,T22,T22_bottom,newton_iterations,cutbacks\n";
-  run_load_path(problem, steps, true, [&](const LoadStepInfo& info) {
-    // T22 = platen force / platen length (per unit thickness); compression negative.
-    const double T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
-    const double T22_bottom =
-        -problem.boundary_reaction(BiaxialScenario::bottom, 1) / scenario.width();
-    const double eps22 = info.load_factor * specimen.platen_displacement / scenario.height();
-    std::ostringstream row;
-    row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << eps22 << ','
-        << T22 << ',' << T22_bottom << ',' << info.newton.iterations << ',' << info.cutbacks
-        << '\n';
-    csv += row.str();
-    if (root)
-      write_file_atomically(dir / "stress_strain.csv", csv);
-    if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
-      fields.write(problem, info.step, info.load_factor);
-    problem.pcout() << "         eps22 = " << eps22 << "  T22 = " << T22 << '\n';
-  });
-  problem.print_timing_summary();
-  problem.pcout() << "Results in " << output.directory << "\n";
+      problem.pcout() << "Specimen " << scenario.width() << " m x " << scenario.height()
+                      << " m, model '" << model->name() << "', " << steps.n_steps
+                      << " load steps, solver " << solver.type << "\n";
+      FieldOutput fields(output.directory, "biaxial");
+      std::string csv = "step,load_factor,eps22,T22,T22_bottom,newton_iterations,cutbacks\n";
+      run_load_path(problem, steps, true, [&](const LoadStepInfo& info) {
+        // T22 = platen force / platen length (per unit thickness); compression negative.
+        const double T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+        const double T22_bottom =
+            -problem.boundary_reaction(BiaxialScenario::bottom, 1) / scenario.width();
+        const double eps22 = info.load_factor * specimen.platen_displacement / scenario.height();
+        std::ostringstream row;
+        row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << eps22 << ','
+            << T22 << ',' << T22_bottom << ',' << info.newton.iterations << ',' << info.cutbacks
+            << '\n';
+        csv += row.str();
+        if (root)
+          write_file_atomically(dir / "stress_strain.csv", csv);
+        if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
+          fields.write(problem, info.step, info.load_factor);
+        problem.pcout() << "         eps22 = " << eps22 << "  T22 = " << T22 << '\n';
+      });
+      problem.print_timing_summary();
+      problem.pcout() << "Results in " << output.directory << "\n";
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (!error.empty())
+    throw std::runtime_error(error);
   return 0;
 }
 } // namespace
