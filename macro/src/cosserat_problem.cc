@@ -206,7 +206,7 @@ void CosseratProblem::assemble_system(bool with_matrix,
 
   const auto loaded = scenario_.loaded_boundaries();
   const bool body = scenario_.has_body_load();
-  double t_load = current_load_;
+  const double t_load = current_load_;
 
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned())
