@@ -87,7 +87,8 @@ private:
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_progress_ = start_;
   std::int64_t steps_this_run_ = 0;
-  double strain_at_start_ = 0;
+  std::int64_t steps_at_progress_ = 0;
+  double rate_ = 0; ///< smoothed steps per second
 };
 
 void Runner::prepare_folder() {
@@ -194,7 +195,11 @@ void Runner::progress(bool force) {
   last_progress_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const BiaxialResponse r = test_.response();
-  const double rate = steps_this_run_ / std::max(elapsed, 1e-9);
+  // Speed over the last interval, smoothed: the estimate follows a machine whose load changes.
+  const double interval_rate = (steps_this_run_ - steps_at_progress_) / std::max(since, 1e-9);
+  steps_at_progress_ = steps_this_run_;
+  rate_ = rate_ > 0 ? 0.7 * rate_ + 0.3 * interval_rate : interval_rate;
+  const double rate = rate_;
   char line[256];
   if (test_.stage() == BiaxialTest::Stage::consolidation) {
     const BiaxialParameters& p = test_.parameters();
@@ -205,14 +210,15 @@ void Runner::progress(bool force) {
                   p.consolidation_unbalanced_force, rate, format_duration(elapsed).c_str());
   } else {
     const double strain = -r.eps22;
-    const double done = strain - strain_at_start_;
-    const double left =
-        (test_.parameters().final_strain - strain) / std::max(done, 1e-12) * elapsed;
+    const double strain_per_step =
+        test_.compression_strain_rate() * test_.sample().parameters().time_step;
+    const double steps_left = (test_.parameters().final_strain - strain) / strain_per_step;
+    const double left = steps_left / std::max(rate, 1e-9);
     std::snprintf(line, sizeof line,
                   "compression    step %9lld  eps22 %6.3f %%  T22 %8.1f kPa  T11 %7.1f kPa  "
                   "%6.0f steps/s  elapsed %s  left ~%s",
                   static_cast<long long>(r.step), 100 * r.eps22, r.T22 / 1e3, r.T11 / 1e3, rate,
-                  format_duration(elapsed).c_str(), done > 0 ? format_duration(left).c_str() : "?");
+                  format_duration(elapsed).c_str(), format_duration(left).c_str());
   }
   log_ << line << std::endl;
   write_tables();
@@ -226,7 +232,6 @@ void Runner::report_consolidated() {
        << r.coordination << ", unbalanced force ratio " << r.unbalanced_force << '\n'
        << "compression: strain rate " << test_.compression_strain_rate()
        << " 1/s to |eps22| = " << test_.parameters().final_strain << '\n';
-  strain_at_start_ = 0;
 }
 
 void Runner::summary() {
@@ -258,7 +263,6 @@ RunStatus Runner::run() {
        << " thread(s)\n";
   if (!opt_.restart)
     record_row();
-  strain_at_start_ = -test_.axial_strain();
   const double interval = opt_.snapshot_strain_interval;
   try {
     while (test_.stage() != BiaxialTest::Stage::done) {
