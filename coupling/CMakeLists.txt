@@ -1,1 +1,13 @@
 # coupling: homogenization operator and REV material point (issue 3, FE2 issue).
+# Depends only on micro (no deal.II), so it is unit-tested and benchmarked alone.
+add_library(cosmic_coupling
+  src/rev_set.cc
+  src/homogenization.cc
+  src/basis_particles.cc
+  src/rev_output.cc
+  src/rev_study.cc
+)
+add_library(cosmic::coupling ALIAS cosmic_coupling)
+target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cosmic_coupling PUBLIC cosmic::micro PRIVATE cosmic::warnings)
+target_compile_options(cosmic_coupling PRIVATE -O3)

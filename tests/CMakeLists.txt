@@ -21,6 +21,7 @@ target_link_libraries(test_micro PRIVATE cosmic::micro GTest::gtest_main CGAL::C
 gtest_discover_tests(test_micro DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 add_subdirectory(scripts)
+add_subdirectory(coupling)
 
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
   add_subdirectory(macro)

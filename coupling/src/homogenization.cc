@@ -1,0 +1,245 @@
+#include <algorithm>
+#include <cmath>
+#include <cosmic/coupling/homogenization.h>
+#include <cosmic/micro/sample.h>
+#include <limits>
+#include <omp.h>
+#include <stdexcept>
+#include <string>
+
+namespace cosmic::coupling {
+
+namespace {
+
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+/// What one boundary particle contributes, relative to the REV's provisional origin.
+struct BoundaryEntry {
+  Vec2 x;      ///< centre relative to the basis particle
+  Vec2 f;      ///< f^(i), (49)
+  double mbar; ///< mbar^(i), (51)
+  double angle;
+};
+
+/// Per-thread scratch of one REV evaluation.
+struct Scratch {
+  std::vector<BoundaryEntry> boundary;
+  std::vector<Vec2> member_x, member_residual; ///< for the Love-Weber residual bound
+};
+
+void set_nan(RevResult& r) {
+  r.volume = 0;
+  r.centroid = Vec2(nan, nan);
+  r.stress.setConstant(nan);
+  r.couple_stress = Vec2(nan, nan);
+  r.stress_moment = Vec2(nan, nan);
+  r.moment_imbalance = nan;
+  r.love_weber_stress.setConstant(nan);
+  r.residual_bound = nan;
+}
+
+} // namespace
+
+const char* to_string(RevStatus s) {
+  switch (s) {
+  case RevStatus::ok:
+    return "ok";
+  case RevStatus::too_few_boundary_particles:
+    return "fewer than 3 boundary particles";
+  case RevStatus::zero_area:
+    return "boundary polygon of zero area";
+  }
+  return "?";
+}
+
+void Homogenizer::build_adjacency(std::size_t grains,
+                                  const std::vector<micro::SnapshotContact>& contacts) {
+  adj_offset_.assign(grains + 1, 0);
+  const int n = static_cast<int>(grains);
+  for (const auto& c : contacts) {
+    if (c.i < 0 || c.i >= n || c.j >= n || c.j < -4 || c.i == c.j)
+      throw std::invalid_argument("Homogenizer: contact (" + std::to_string(c.i) + ", " +
+                                  std::to_string(c.j) + ") out of range for " + std::to_string(n) +
+                                  " grains");
+    ++adj_offset_[c.i + 1];
+    if (c.j >= 0)
+      ++adj_offset_[c.j + 1];
+  }
+  for (std::size_t g = 0; g < grains; ++g)
+    adj_offset_[g + 1] += adj_offset_[g];
+  adj_contact_.resize(adj_offset_[grains]);
+  std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
+  for (std::size_t k = 0; k < contacts.size(); ++k) {
+    adj_contact_[fill[contacts[k].i]++] = static_cast<std::int32_t>(k);
+    if (contacts[k].j >= 0)
+      adj_contact_[fill[contacts[k].j]++] = static_cast<std::int32_t>(k);
+  }
+}
+
+void Homogenizer::evaluate(const micro::Sample& sample, std::vector<RevResult>& results,
+                           const HomogenizationOptions& options) {
+  const int n = sample.size();
+  live_centre_.resize(n);
+  for (int g = 0; g < n; ++g)
+    live_centre_[g] = sample.position(g);
+  live_contacts_.clear();
+  const auto& pairs = sample.pairs();
+  const auto& res = sample.pair_results();
+  for (std::size_t k = 0; k < res.size() && k < pairs.size(); ++k)
+    if (res[k].area > 0.0)
+      live_contacts_.push_back(
+          {pairs[k].i, pairs[k].j, res[k].point, res[k].normal, res[k].force, res[k].area});
+  evaluate(live_centre_, live_contacts_, results, options);
+}
+
+void Homogenizer::evaluate(const std::vector<Vec2>& centre,
+                           const std::vector<micro::SnapshotContact>& contacts,
+                           std::vector<RevResult>& results, const HomogenizationOptions& options) {
+  const RevSet& revs = *revs_;
+  if (static_cast<int>(centre.size()) != revs.grain_count())
+    throw std::invalid_argument("Homogenizer: the state has " + std::to_string(centre.size()) +
+                                " grains, the REVs were made on " +
+                                std::to_string(revs.grain_count()));
+  build_adjacency(centre.size(), contacts);
+  const int threads = std::max(1, options.threads);
+  if (static_cast<int>(stamp_.size()) < threads)
+    stamp_.resize(threads);
+  for (auto& s : stamp_)
+    if (s.size() != centre.size())
+      s.assign(centre.size(), -1);
+  results.resize(revs.size());
+  const int nrev = revs.size();
+
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::int32_t>& stamp = stamp_[omp_get_thread_num()];
+    Scratch scratch;
+#pragma omp for schedule(dynamic, 16)
+    for (int r = 0; r < nrev; ++r) {
+      RevResult& out = results[r];
+      out = RevResult{};
+      // The REV index marks membership; stamps left by earlier evaluations of the same REV
+      // are rewritten here, and no other REV uses the value r.
+      for (const std::int32_t* m = revs.members_begin(r); m != revs.members_end(r); ++m)
+        stamp[*m] = r;
+      const Vec2 origin = centre[revs.basis(r)];
+      scratch.boundary.clear();
+      scratch.member_x.clear();
+      scratch.member_residual.clear();
+      Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
+      for (const std::int32_t* m = revs.members_begin(r); m != revs.members_end(r); ++m) {
+        const int g = *m;
+        const Vec2 xg = centre[g];
+        Vec2 f_ext(0, 0), residual(0, 0);
+        double mbar = 0;
+        bool boundary = false;
+        for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a) {
+          const micro::SnapshotContact& c = contacts[adj_contact_[a]];
+          const bool g_is_i = (c.i == g);
+          const int other = g_is_i ? c.j : c.i;
+          const Vec2 f = g_is_i ? Vec2(-c.force) : c.force; // force acting on g
+          residual += f;
+          if (other < 0 || stamp[other] != r) {
+            f_ext += f;
+            mbar += micro::cross(c.point - xg, f);
+            boundary = true;
+          } else if (options.love_weber && g_is_i) {
+            lw += f * (centre[other] - xg).transpose();
+          }
+        }
+        if (boundary)
+          scratch.boundary.push_back({xg - origin, f_ext, mbar, 0.0});
+        if (options.love_weber) {
+          scratch.member_x.push_back(xg - origin);
+          scratch.member_residual.push_back(residual);
+        }
+      }
+      out.members = revs.member_count(r);
+      out.boundary_particles = static_cast<int>(scratch.boundary.size());
+      auto& b = scratch.boundary;
+      for (const auto& e : b) {
+        out.force_imbalance += e.f;
+        out.boundary_moment_sum += e.mbar;
+        out.boundary_force_sum += e.f.norm();
+      }
+      if (b.size() < 3) {
+        set_nan(out);
+        out.status = RevStatus::too_few_boundary_particles;
+        continue;
+      }
+      // Order by angle about the mean of the boundary centres: unlike the basis particle (which
+      // may itself be a boundary particle, at angle "0" whatever the frame), this pole turns
+      // with the packing, so the polygon does not depend on the frame.
+      Vec2 pole(0, 0);
+      for (const auto& e : b)
+        pole += e.x;
+      pole /= static_cast<double>(b.size());
+      for (auto& e : b)
+        e.angle = std::atan2(e.x.y() - pole.y(), e.x.x() - pole.x());
+      // Ties in angle (equal directions) are broken by distance so the order is deterministic.
+      std::sort(b.begin(), b.end(), [](const BoundaryEntry& p, const BoundaryEntry& q) {
+        return p.angle != q.angle ? p.angle < q.angle : p.x.squaredNorm() < q.x.squaredNorm();
+      });
+      double a2 = 0;
+      Vec2 c6(0, 0);
+      for (std::size_t k = 0; k < b.size(); ++k) {
+        const Vec2& p = b[k].x;
+        const Vec2& q = b[(k + 1) % b.size()].x;
+        const double w = micro::cross(p, q);
+        a2 += w;
+        c6 += (p + q) * w;
+      }
+      const double area = 0.5 * a2;
+      const double radius = revs.radius(r);
+      if (!(area > 1e-12 * radius * radius)) {
+        set_nan(out);
+        out.status = RevStatus::zero_area;
+        continue;
+      }
+      const Vec2 xc = c6 / (3.0 * a2); // centroid relative to the origin
+      out.volume = area;
+      out.centroid = origin + xc;
+      Eigen::Matrix2d T = Eigen::Matrix2d::Zero();
+      Vec2 mc(0, 0), sm(0, 0);
+      double mimb = 0;
+      for (const auto& e : b) {
+        const Vec2 x = e.x - xc;
+        T += e.f * x.transpose();
+        mc += e.mbar * x;
+        const double xf = micro::cross(x, e.f);
+        sm += xf * x;
+        mimb += xf + e.mbar;
+      }
+      out.stress = T / area;
+      out.couple_stress = mc / area;
+      out.stress_moment = sm / area;
+      out.moment_imbalance = mimb;
+      if (options.love_weber) {
+        out.love_weber_stress = lw / area;
+        double bound = 0;
+        for (std::size_t k = 0; k < scratch.member_x.size(); ++k)
+          bound += scratch.member_residual[k].norm() * (scratch.member_x[k] - xc).norm();
+        out.residual_bound = bound / area;
+      } else {
+        out.love_weber_stress.setConstant(nan);
+        out.residual_bound = nan;
+      }
+    }
+  }
+}
+
+Eigen::Matrix2d particle_stress(int grain, const Vec2& centre, double area,
+                                const std::vector<micro::SnapshotContact>& contacts) {
+  if (!(area > 0.0))
+    throw std::invalid_argument("particle_stress: the grain area must be > 0");
+  Eigen::Matrix2d T = Eigen::Matrix2d::Zero();
+  for (const auto& c : contacts) {
+    if (c.i == grain)
+      T += Vec2(-c.force) * (c.point - centre).transpose();
+    else if (c.j == grain)
+      T += c.force * (c.point - centre).transpose();
+  }
+  return T / area;
+}
+
+} // namespace cosmic::coupling

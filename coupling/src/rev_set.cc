@@ -1,0 +1,45 @@
+#include <cmath>
+#include <cosmic/coupling/rev_set.h>
+#include <stdexcept>
+#include <string>
+
+namespace cosmic::coupling {
+
+double mean_equal_area_diameter(const micro::ContactNetworkSnapshot& s) {
+  const std::size_t n = s.grain_count();
+  if (n == 0 || s.vertex_offset.size() != n + 1)
+    return 0.0;
+  double sum = 0.0;
+  for (std::size_t g = 0; g < n; ++g) {
+    double a2 = 0.0; // twice the signed area (CCW positive)
+    const int b = s.vertex_offset[g], e = s.vertex_offset[g + 1];
+    for (int k = b; k < e; ++k)
+      a2 += micro::cross(s.vertices[k], s.vertices[k + 1 < e ? k + 1 : b]);
+    sum += 2.0 * std::sqrt(std::abs(0.5 * a2) / M_PI);
+  }
+  return sum / static_cast<double>(n);
+}
+
+int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_centre, int size_tag) {
+  const int n = static_cast<int>(reference_centre.size());
+  if (basis < 0 || basis >= n)
+    throw std::invalid_argument("RevSet::add: basis grain " + std::to_string(basis) +
+                                " out of range [0, " + std::to_string(n) + ")");
+  if (!(radius > 0.0))
+    throw std::invalid_argument("RevSet::add: the REV radius must be > 0");
+  if (size() > 0 && n != grain_count_)
+    throw std::invalid_argument("RevSet::add: all REVs must be made on the same packing");
+  grain_count_ = n;
+  const Vec2 c = reference_centre[basis];
+  const double r2 = radius * radius;
+  for (int g = 0; g < n; ++g)
+    if (g == basis || (reference_centre[g] - c).squaredNorm() < r2)
+      members_.push_back(g);
+  member_offset_.push_back(static_cast<std::int64_t>(members_.size()));
+  basis_.push_back(basis);
+  radius_.push_back(radius);
+  tag_.push_back(size_tag);
+  return size() - 1;
+}
+
+} // namespace cosmic::coupling
