@@ -3,3 +3,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_dem bench_dem.cc)
 target_link_libraries(bench_dem PRIVATE cosmic::micro benchmark::benchmark cosmic::warnings)
+add_executable(bench_rev bench_rev.cc)
+target_link_libraries(bench_rev PRIVATE cosmic::coupling benchmark::benchmark cosmic::warnings)

@@ -21,11 +21,26 @@ struct BoundaryEntry {
   double angle;
 };
 
+struct SortKey {
+  double angle, distance;
+  int index;
+};
+
 /// Per-thread scratch of one REV evaluation.
 struct Scratch {
-  std::vector<BoundaryEntry> boundary;
+  std::vector<BoundaryEntry> boundary, sorted;
+  std::vector<SortKey> keys;
   std::vector<Vec2> member_x, member_residual; ///< for the Love-Weber residual bound
 };
+
+/// A monotone function of the polar angle of v in [0, 4): orders like atan2, without it.
+double pseudo_angle(const Vec2& v) {
+  const double s = std::abs(v.x()) + std::abs(v.y());
+  if (s == 0.0)
+    return 0.0;
+  const double p = v.x() / s; // in [-1, 1], decreasing with the angle on the upper half
+  return v.y() >= 0 ? 1.0 - p : 3.0 + p;
+}
 
 void set_nan(RevResult& r) {
   r.volume = 0;
@@ -52,8 +67,9 @@ const char* to_string(RevStatus s) {
   return "?";
 }
 
-void Homogenizer::build_adjacency(std::size_t grains,
+void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
                                   const std::vector<micro::SnapshotContact>& contacts) {
+  const std::size_t grains = centre.size();
   adj_offset_.assign(grains + 1, 0);
   const int n = static_cast<int>(grains);
   for (const auto& c : contacts) {
@@ -67,12 +83,21 @@ void Homogenizer::build_adjacency(std::size_t grains,
   }
   for (std::size_t g = 0; g < grains; ++g)
     adj_offset_[g + 1] += adj_offset_[g];
-  adj_contact_.resize(adj_offset_[grains]);
+  adjacency_.resize(adj_offset_[grains]);
+  adj_slot_.resize(adj_offset_[grains]);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
-    adj_contact_[fill[contacts[k].i]++] = static_cast<std::int32_t>(k);
-    if (contacts[k].j >= 0)
-      adj_contact_[fill[contacts[k].j]++] = static_cast<std::int32_t>(k);
+  // Each grain's view of its contacts, precomputed once per instant: the force on it and its
+  // moment about the grain's own centre do not depend on the REV, only the member test does.
+  for (const auto& c : contacts) {
+    // Walls point to the extra stamp slot n, which never holds an REV index.
+    adj_slot_[fill[c.i]] = c.j < 0 ? n : c.j;
+    adjacency_[fill[c.i]++] = {c.j, c.i < c.j || c.j < 0, -c.force,
+                               micro::cross(c.point - centre[c.i], Vec2(-c.force))};
+    if (c.j >= 0) {
+      adj_slot_[fill[c.j]] = c.i;
+      adjacency_[fill[c.j]++] = {c.i, c.j < c.i, c.force,
+                                 micro::cross(c.point - centre[c.j], c.force)};
+    }
   }
 }
 
@@ -100,13 +125,13 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
     throw std::invalid_argument("Homogenizer: the state has " + std::to_string(centre.size()) +
                                 " grains, the REVs were made on " +
                                 std::to_string(revs.grain_count()));
-  build_adjacency(centre.size(), contacts);
+  build_adjacency(centre, contacts);
   const int threads = std::max(1, options.threads);
   if (static_cast<int>(stamp_.size()) < threads)
     stamp_.resize(threads);
   for (auto& s : stamp_)
-    if (s.size() != centre.size())
-      s.assign(centre.size(), -1);
+    if (s.size() != centre.size() + 1)
+      s.assign(centre.size() + 1, -1);
   results.resize(revs.size());
   const int nrev = revs.size();
 
@@ -133,19 +158,28 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
         Vec2 f_ext(0, 0), residual(0, 0);
         double mbar = 0;
         bool boundary = false;
-        for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a) {
-          const micro::SnapshotContact& c = contacts[adj_contact_[a]];
-          const bool g_is_i = (c.i == g);
-          const int other = g_is_i ? c.j : c.i;
-          const Vec2 f = g_is_i ? Vec2(-c.force) : c.force; // force acting on g
-          residual += f;
-          if (other < 0 || stamp[other] != r) {
-            f_ext += f;
-            mbar += micro::cross(c.point - xg, f);
-            boundary = true;
-          } else if (options.love_weber && g_is_i) {
-            lw += f * (centre[other] - xg).transpose();
+        if (options.love_weber) {
+          for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a) {
+            const GrainContact& c = adjacency_[a];
+            residual += c.force;
+            if (stamp[adj_slot_[a]] != r) {
+              f_ext += c.force;
+              mbar += c.moment;
+              boundary = true;
+            } else if (c.first) {
+              lw += c.force * (centre[c.other] - xg).transpose();
+            }
           }
+        } else {
+          // The hot path of the REV study: most contacts of an REV_19 member are internal, so
+          // only the compact slot array is read for them.
+          for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a)
+            if (stamp[adj_slot_[a]] != r) {
+              const GrainContact& c = adjacency_[a];
+              f_ext += c.force;
+              mbar += c.moment;
+              boundary = true;
+            }
         }
         if (boundary)
           scratch.boundary.push_back({xg - origin, f_ext, mbar, 0.0});
@@ -175,11 +209,21 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
         pole += e.x;
       pole /= static_cast<double>(b.size());
       for (auto& e : b)
-        e.angle = std::atan2(e.x.y() - pole.y(), e.x.x() - pole.x());
-      // Ties in angle (equal directions) are broken by distance so the order is deterministic.
-      std::sort(b.begin(), b.end(), [](const BoundaryEntry& p, const BoundaryEntry& q) {
-        return p.angle != q.angle ? p.angle < q.angle : p.x.squaredNorm() < q.x.squaredNorm();
+        e.angle = pseudo_angle(e.x - pole);
+      // Sort (angle, index) keys, not the entries; ties (equal directions) are broken by
+      // distance so the order is deterministic.
+      auto& keys = scratch.keys;
+      keys.resize(b.size());
+      for (std::size_t k = 0; k < b.size(); ++k)
+        keys[k] = {b[k].angle, (b[k].x - pole).squaredNorm(), static_cast<int>(k)};
+      std::sort(keys.begin(), keys.end(), [](const SortKey& p, const SortKey& q) {
+        return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
       });
+      auto& sorted = scratch.sorted;
+      sorted.resize(b.size());
+      for (std::size_t k = 0; k < b.size(); ++k)
+        sorted[k] = b[keys[k].index];
+      b.swap(sorted);
       double a2 = 0;
       Vec2 c6(0, 0);
       for (std::size_t k = 0; k < b.size(); ++k) {

@@ -99,11 +99,21 @@ public:
                 const HomogenizationOptions& options = {});
 
 private:
-  void build_adjacency(std::size_t grains, const std::vector<micro::SnapshotContact>& contacts);
+  /// One contact seen from one of its grains.
+  struct GrainContact {
+    std::int32_t other; ///< the other grain, or -1 - w for wall w
+    bool first;         ///< whether this is the lower-id end (counts the contact once)
+    Vec2 force;         ///< force on this grain [N/m]
+    double moment;      ///< (x^c - x_grain) x force [N]
+  };
+  void build_adjacency(const std::vector<Vec2>& centre,
+                       const std::vector<micro::SnapshotContact>& contacts);
 
   const RevSet* revs_;
-  std::vector<std::int32_t> adj_offset_, adj_contact_; ///< grain -> its contacts (CSR)
-  std::vector<std::vector<std::int32_t>> stamp_;       ///< per thread: grain -> REV marker
+  std::vector<std::int32_t> adj_offset_; ///< grain g: adjacency_[adj_offset_[g] ..[g+1])
+  std::vector<GrainContact> adjacency_;
+  std::vector<std::int32_t> adj_slot_;           ///< per entry: the other grain, or N for a wall
+  std::vector<std::vector<std::int32_t>> stamp_; ///< per thread: grain -> REV marker
   std::vector<Vec2> live_centre_;
   std::vector<micro::SnapshotContact> live_contacts_;
 };

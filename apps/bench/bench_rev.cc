@@ -1,0 +1,87 @@
+// bench_rev: throughput of the homogenization operator at one instant of the default biaxial
+// packing: 1500 REV_5 + 1500 REV_19 (seed Fig. 7a), one evaluation = all ~3000 REVs.
+//
+// The state is a snapshot of a real run (contacts of a sheared packing):
+//   COSMIC_BENCH_SNAPSHOT=/path/to/snapshot_NNNN.bin bench_rev
+// default: /tmp/runs/output/dem_biaxial/snapshots/snapshot_0008.bin (eps22 = -2 %).
+#include <benchmark/benchmark.h>
+#include <cosmic/coupling/basis_particles.h>
+#include <cosmic/coupling/homogenization.h>
+#include <cosmic/micro/snapshot_io.h>
+#include <cstdlib>
+#include <memory>
+
+using namespace cosmic;
+
+namespace {
+
+struct Setup {
+  micro::ContactNetworkSnapshot snapshot;
+  coupling::RevSet revs;
+};
+
+const Setup* setup() {
+  static std::unique_ptr<Setup> s = [] {
+    const char* env = std::getenv("COSMIC_BENCH_SNAPSHOT");
+    const std::string path = env ? env : "/tmp/runs/output/dem_biaxial/snapshots/snapshot_0008.bin";
+    auto p = std::make_unique<Setup>();
+    try {
+      p->snapshot = micro::read_snapshot(path);
+    } catch (const std::exception&) {
+      return std::unique_ptr<Setup>();
+    }
+    const double d = coupling::mean_equal_area_diameter(p->snapshot);
+    const auto basis = coupling::select_basis_particles(p->snapshot.centre,
+                                                        p->snapshot.wall_position, 1500, 2 * d);
+    for (int n : {5, 19})
+      for (int g : basis)
+        p->revs.add(g, 0.5 * n * d, p->snapshot.centre, n);
+    return p;
+  }();
+  return s.get();
+}
+
+void BM_AllRevsOneInstant(benchmark::State& state) {
+  const Setup* s = setup();
+  if (!s) {
+    state.SkipWithError("no snapshot: set COSMIC_BENCH_SNAPSHOT");
+    return;
+  }
+  coupling::Homogenizer h(s->revs);
+  std::vector<coupling::RevResult> out;
+  const coupling::HomogenizationOptions o{state.range(1) != 0, static_cast<int>(state.range(0))};
+  for (auto _ : state) {
+    h.evaluate(s->snapshot, out, o);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["revs"] = s->revs.size();
+  state.counters["contacts"] = static_cast<double>(s->snapshot.contacts.size());
+  state.counters["rev_per_s"] = benchmark::Counter(static_cast<double>(s->revs.size()),
+                                                   benchmark::Counter::kIsIterationInvariantRate);
+}
+// args: threads, Love-Weber on/off
+BENCHMARK(BM_AllRevsOneInstant)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_BuildRevSet(benchmark::State& state) {
+  const Setup* s = setup();
+  if (!s) {
+    state.SkipWithError("no snapshot: set COSMIC_BENCH_SNAPSHOT");
+    return;
+  }
+  for (auto _ : state) {
+    coupling::RevSet r;
+    for (int k = 0; k < s->revs.size(); ++k)
+      r.add(s->revs.basis(k), s->revs.radius(k), s->snapshot.centre);
+    benchmark::DoNotOptimize(r.total_members());
+  }
+}
+BENCHMARK(BM_BuildRevSet)->Unit(benchmark::kMillisecond);
+
+} // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,168 @@
+// rev_study: the REV study of Ehlers et al. (2003), section 6.3, on a biaxial output folder.
+//
+//   rev_study [file.prm] [--input DIR] [--output DIR] [--overwrite] [--threads N]
+//   rev_study --print-parameters      (the default .prm, documented)
+//
+// Without a file the declared defaults are used (they equal apps/rev/rev_study.prm).
+// Exit status: 0 done, 1 bad input or error (the message names the entry or the file).
+#include "../dem/biaxial_parameters.h"
+
+#include <cosmic/coupling/rev_study.h>
+#include <deal.II/base/parameter_handler.h>
+#include <iostream>
+#include <sstream>
+
+namespace {
+
+using dealii::ParameterHandler;
+namespace Patterns = dealii::Patterns;
+
+void declare(ParameterHandler& prm) {
+  const cosmic::coupling::RevStudyOptions d;
+  prm.enter_subsection("Input");
+  prm.declare_entry("Directory", "output/dem_biaxial", Patterns::Anything(),
+                    "Output folder of a dem_biaxial run (response.csv, snapshots/).");
+  prm.leave_subsection();
+  prm.enter_subsection("REV");
+  prm.declare_entry("Sizes", "5, 19", Patterns::List(Patterns::Integer(1)),
+                    "REV diameters in mean equal-area grain diameters (REV_n), a list.");
+  prm.declare_entry("Number of basis particles", std::to_string(d.basis_count), Patterns::Integer(),
+                    "Target number of basis particles, >= 1.");
+  prm.declare_entry("Wall margin", "2", Patterns::Double(),
+                    "Basis particles at least this far from every wall [mean diameters], >= 0.");
+  prm.declare_entry("Threads", "1", Patterns::Integer(), "OpenMP threads, >= 1.");
+  prm.leave_subsection();
+  prm.enter_subsection("Band");
+  prm.declare_entry("Inside grain", "-1", Patterns::Integer(-1),
+                    "Grain id of the basis particle inside the first band; -1: the basis "
+                    "particle with the largest accumulated rotation after the first stress drop.");
+  prm.declare_entry("Outside grain", "-1", Patterns::Integer(-1),
+                    "Grain id of the basis particle outside the band; -1: smallest rotation.");
+  prm.declare_entry("Stress drop fraction", "0.15", Patterns::Double(),
+                    "The first band forms where |T22| falls below (1 - this) times its peak, "
+                    "0 < . < 1 [-].");
+  prm.declare_entry("Rotation window", "0.01", Patterns::Double(),
+                    "|eps22| span after the peak over which grain rotations accumulate, > 0 [-].");
+  prm.declare_entry("Smoothing radius", "2", Patterns::Double(),
+                    "Neighbourhood of the rotation measure [mean diameters], > 0.");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  prm.declare_entry("Directory", "output/rev_study", Patterns::Anything(), "Output folder.");
+  prm.declare_entry("Overwrite", "false", Patterns::Bool(),
+                    "Allow writing into a folder that already holds files.");
+  prm.declare_entry("ParaView", "true", Patterns::Bool(),
+                    "Write rev_<n>.pvd and vtu/ point data on the basis particles.");
+  prm.leave_subsection();
+}
+
+void parse(ParameterHandler& prm, cosmic::coupling::RevStudyOptions& o) {
+  using cosmic::apps::InputError;
+  prm.enter_subsection("Input");
+  o.input_directory = prm.get("Directory");
+  prm.leave_subsection();
+  prm.enter_subsection("REV");
+  o.sizes.clear();
+  {
+    std::stringstream ss(prm.get("Sizes"));
+    std::string item;
+    while (std::getline(ss, item, ','))
+      o.sizes.push_back(std::stoi(item));
+  }
+  if (o.sizes.empty())
+    throw InputError("REV/Sizes", "give at least one size");
+  o.basis_count = prm.get_integer("Number of basis particles");
+  if (o.basis_count < 1)
+    throw InputError("REV/Number of basis particles", "must be >= 1");
+  o.wall_margin = prm.get_double("Wall margin");
+  if (!(o.wall_margin >= 0))
+    throw InputError("REV/Wall margin", "must be >= 0");
+  o.threads = prm.get_integer("Threads");
+  if (o.threads < 1)
+    throw InputError("REV/Threads", "must be >= 1");
+  prm.leave_subsection();
+  prm.enter_subsection("Band");
+  o.inside_grain = prm.get_integer("Inside grain");
+  o.outside_grain = prm.get_integer("Outside grain");
+  o.stress_drop_fraction = prm.get_double("Stress drop fraction");
+  if (!(o.stress_drop_fraction > 0 && o.stress_drop_fraction < 1))
+    throw InputError("Band/Stress drop fraction", "must be in (0, 1)");
+  o.rotation_window = prm.get_double("Rotation window");
+  if (!(o.rotation_window > 0))
+    throw InputError("Band/Rotation window", "must be > 0");
+  o.smoothing_radius = prm.get_double("Smoothing radius");
+  if (!(o.smoothing_radius > 0))
+    throw InputError("Band/Smoothing radius", "must be > 0");
+  prm.leave_subsection();
+  prm.enter_subsection("Output");
+  o.output_directory = prm.get("Directory");
+  o.overwrite = prm.get_bool("Overwrite");
+  o.write_vtu = prm.get_bool("ParaView");
+  prm.leave_subsection();
+}
+
+int usage(const char* argv0) {
+  std::cerr << "usage: " << argv0
+            << " [file.prm] [--input DIR] [--output DIR] [--overwrite] [--threads N]\n"
+            << "       " << argv0 << " --print-parameters\n";
+  return 1;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  using namespace cosmic;
+  try {
+    std::string file, input, output;
+    bool overwrite = false, print = false;
+    int threads = 0;
+    for (int a = 1; a < argc; ++a) {
+      const std::string arg = argv[a];
+      if (arg == "--overwrite")
+        overwrite = true;
+      else if (arg == "--print-parameters")
+        print = true;
+      else if ((arg == "--input" || arg == "--output") && a + 1 < argc)
+        (arg == "--input" ? input : output) = argv[++a];
+      else if (arg == "--threads" && a + 1 < argc) {
+        const std::string v = argv[++a];
+        std::size_t used = 0;
+        try {
+          threads = std::stoi(v, &used);
+        } catch (...) {
+        }
+        if (used != v.size() || threads < 1) {
+          std::cerr << "error: --threads needs a positive integer, got '" << v << "'\n";
+          return 1;
+        }
+      } else if (!arg.empty() && arg[0] == '-')
+        return usage(argv[0]);
+      else if (file.empty())
+        file = arg;
+      else
+        return usage(argv[0]);
+    }
+    ParameterHandler prm;
+    declare(prm);
+    if (print) {
+      prm.print_parameters(std::cout, ParameterHandler::PRM);
+      return 0;
+    }
+    if (!file.empty())
+      apps::read_parameter_file(prm, file);
+    coupling::RevStudyOptions o;
+    parse(prm, o);
+    if (!input.empty())
+      o.input_directory = input;
+    if (!output.empty())
+      o.output_directory = output;
+    if (overwrite)
+      o.overwrite = true;
+    if (threads > 0)
+      o.threads = threads;
+    coupling::run_rev_study(o);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
