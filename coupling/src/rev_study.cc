@@ -250,9 +250,17 @@ void run_rev_study(const RevStudyOptions& o) {
       if (std::abs(eps[k]) >= std::abs(eps[before]) + o.rotation_window)
         after = k;
   }
-  const BandParticles band =
-      pick_band_particles(ref.centre, basis, rotation[before], rotation[after],
-                          o.smoothing_radius * d, o.inside_grain, o.outside_grain);
+  const BandParticles band = pick_band_particles(
+      ref.centre, basis, rotation[before], rotation[after], o.smoothing_radius * d,
+      0.5 * *std::max_element(o.sizes.begin(), o.sizes.end()) * d, o.inside_grain, o.outside_grain);
+  {
+    // The rotation measure of every basis particle: lets scripts split band and rest.
+    std::ostringstream os;
+    os << std::setprecision(8) << "index,grain,rotation_measure\n";
+    for (std::size_t b = 0; b < nb; ++b)
+      os << b << ',' << basis[b] << ',' << band.measure[b] << '\n';
+    micro::write_file_atomically((out / "band_measure.csv").string(), os.str());
+  }
   {
     std::ostringstream os;
     os << std::setprecision(10) << "role,index,grain,x,y,rotation_measure,snapshot_from,"

@@ -37,13 +37,16 @@ struct BandParticles {
   std::vector<double> measure; ///< per basis particle [rad]
 };
 
-/// Inside = largest measure, outside = smallest. A grain id >= 0 in `inside_grain` /
+/// Inside = largest measure. Outside = smallest mean |rotation change| over the larger
+/// `outside_radius` (e.g. that of the largest REV), so that the outside particle's REVs stay
+/// clear of the band. A grain id >= 0 in `inside_grain` /
 /// `outside_grain` overrides the choice (it must be a basis particle; std::runtime_error
 /// otherwise).
 BandParticles pick_band_particles(const std::vector<micro::Vec2>& reference_centre,
                                   const std::vector<int>& basis,
                                   const std::vector<double>& rotation_from,
                                   const std::vector<double>& rotation_to, double radius,
-                                  int inside_grain = -1, int outside_grain = -1);
+                                  double outside_radius, int inside_grain = -1,
+                                  int outside_grain = -1);
 
 } // namespace cosmic::coupling
