@@ -83,6 +83,19 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
   }
   for (std::size_t g = 0; g < grains; ++g)
     adj_offset_[g + 1] += adj_offset_[g];
+  // Reach S: the largest reference distance between two grains in contact now. A member at
+  // reference distance rho from the basis particle with rho + S < r_R has, by the triangle
+  // inequality, only members as partners: it cannot be a boundary particle, unless it touches
+  // a wall (flagged separately). Exact, whatever the deformation since the reference state.
+  const std::vector<Vec2>& ref = revs_->reference_centre();
+  wall_grain_.assign(grains, 0);
+  reach_ = 0;
+  for (const auto& c : contacts) {
+    if (c.j < 0)
+      wall_grain_[c.i] = 1;
+    else
+      reach_ = std::max(reach_, (ref[c.i] - ref[c.j]).norm());
+  }
   adjacency_.resize(adj_offset_[grains]);
   adj_slot_.resize(adj_offset_[grains]);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
@@ -152,8 +165,16 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       scratch.member_x.clear();
       scratch.member_residual.clear();
       Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
-      for (const std::int32_t* m = revs.members_begin(r); m != revs.members_end(r); ++m) {
-        const int g = *m;
+      const std::int32_t* members = revs.members_begin(r);
+      const double* rho = revs.member_distance_begin(r);
+      const int nm = revs.member_count(r);
+      const double rim = revs.radius(r) * (1 - 1e-12) - reach_;
+      for (int k = 0; k < nm; ++k) {
+        const int g = members[k];
+        // Members sorted by decreasing rho: past the rim only wall grains can be boundary
+        // particles. The Love-Weber form needs every member.
+        if (!options.love_weber && rho[k] < rim && !wall_grain_[g])
+          continue;
         const Vec2 xg = centre[g];
         Vec2 f_ext(0, 0), residual(0, 0);
         double mbar = 0;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cosmic/coupling/rev_set.h>
 #include <stdexcept>
@@ -27,14 +28,29 @@ int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_cen
                                 " out of range [0, " + std::to_string(n) + ")");
   if (!(radius > 0.0))
     throw std::invalid_argument("RevSet::add: the REV radius must be > 0");
-  if (size() > 0 && n != grain_count_)
-    throw std::invalid_argument("RevSet::add: all REVs must be made on the same packing");
+  // Comparing the whole state per REV would cost more than finding the members: the data
+  // pointer or (for copies) the first and last centres must match.
+  if (size() > 0 && (reference_centre.size() != reference_.size() ||
+                     (reference_centre.data() != reference_.data() && n > 0 &&
+                      (reference_centre.front() != reference_.front() ||
+                       reference_centre.back() != reference_.back()))))
+    throw std::invalid_argument("RevSet::add: all REVs must be made on the same reference state");
+  if (size() == 0)
+    reference_ = reference_centre;
   grain_count_ = n;
   const Vec2 c = reference_centre[basis];
   const double r2 = radius * radius;
+  std::vector<std::pair<double, int>> m;
   for (int g = 0; g < n; ++g)
     if (g == basis || (reference_centre[g] - c).squaredNorm() < r2)
-      members_.push_back(g);
+      m.emplace_back((reference_centre[g] - c).norm(), g);
+  std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  for (const auto& [dist, g] : m) {
+    members_.push_back(g);
+    member_distance_.push_back(dist);
+  }
   member_offset_.push_back(static_cast<std::int64_t>(members_.size()));
   basis_.push_back(basis);
   radius_.push_back(radius);

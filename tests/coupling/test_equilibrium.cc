@@ -161,8 +161,11 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
   const auto& p = test::relaxed_packing();
   const RevSet revs = revs_of(p.snapshot, p.mean_diameter, {5, 9});
   Homogenizer h(revs);
-  std::vector<RevResult> one, two, live;
+  std::vector<RevResult> one, two, live, fast;
   h.evaluate(p.snapshot, one, {true, 1});
+  // Without Love-Weber the evaluator skips members that cannot touch a non-member; the
+  // boundary particles and the averages must be the same to the bit.
+  h.evaluate(p.snapshot, fast, {false, 1});
   h.evaluate(p.snapshot, two, {true, 2});
   h.evaluate(p.sample, live, {true, 1});
   ASSERT_EQ(one.size(), two.size());
@@ -173,6 +176,9 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
     EXPECT_EQ(one[k].couple_stress, two[k].couple_stress) << k;
     EXPECT_EQ(one[k].love_weber_stress, two[k].love_weber_stress) << k;
     EXPECT_EQ(one[k].stress, live[k].stress) << k;
+    EXPECT_EQ(one[k].stress, fast[k].stress) << k;
+    EXPECT_EQ(one[k].couple_stress, fast[k].couple_stress) << k;
+    EXPECT_EQ(one[k].boundary_particles, fast[k].boundary_particles) << k;
     EXPECT_EQ(one[k].boundary_particles, live[k].boundary_particles) << k;
   }
 }

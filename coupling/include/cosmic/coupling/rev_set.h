@@ -36,9 +36,16 @@ public:
   double radius(int r) const { return radius_[r]; }
   int size_tag(int r) const { return tag_[r]; }
   int member_count(int r) const { return member_offset_[r + 1] - member_offset_[r]; }
-  /// Members of REV r, sorted by grain id.
+  /// Members of REV r, sorted by decreasing reference distance from the basis particle (ties
+  /// by grain id): the evaluator visits the rim first and can stop early.
   const std::int32_t* members_begin(int r) const { return members_.data() + member_offset_[r]; }
   const std::int32_t* members_end(int r) const { return members_.data() + member_offset_[r + 1]; }
+  /// Reference distance of each member from the basis particle, parallel to the members [m].
+  const double* member_distance_begin(int r) const {
+    return member_distance_.data() + member_offset_[r];
+  }
+  /// The reference centres the memberships were computed from.
+  const std::vector<Vec2>& reference_centre() const { return reference_; }
   /// Total number of (REV, member) pairs.
   std::size_t total_members() const { return members_.size(); }
 
@@ -48,6 +55,8 @@ private:
   std::vector<double> radius_;
   std::vector<std::int64_t> member_offset_{0};
   std::vector<std::int32_t> members_;
+  std::vector<double> member_distance_;
+  std::vector<Vec2> reference_;
 };
 
 } // namespace cosmic::coupling
