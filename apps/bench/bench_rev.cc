@@ -35,7 +35,7 @@ const Setup* setup() {
                                                         p->snapshot.wall_position, 1500, 2 * d);
     for (int n : {5, 19})
       for (int g : basis)
-        p->revs.add(g, 0.5 * n * d, p->snapshot.centre, n);
+        p->revs.add(g, 0.5 * n * d, p->snapshot.centre, n, 2.5 * d);
     return p;
   }();
   return s.get();

@@ -171,8 +171,8 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       const double rim = revs.radius(r) * (1 - 1e-12) - reach_;
       for (int k = 0; k < nm; ++k) {
         const int g = members[k];
-        // Members sorted by decreasing rho: past the rim only wall grains can be boundary
-        // particles. The Love-Weber form needs every member.
+        // Beyond the reach of the rim only wall grains can be boundary particles. The
+        // Love-Weber form needs every member.
         if (!options.love_weber && rho[k] < rim && !wall_grain_[g])
           continue;
         const Vec2 xg = centre[g];
@@ -237,9 +237,18 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       keys.resize(b.size());
       for (std::size_t k = 0; k < b.size(); ++k)
         keys[k] = {b[k].angle, (b[k].x - pole).squaredNorm(), static_cast<int>(k)};
-      std::sort(keys.begin(), keys.end(), [](const SortKey& p, const SortKey& q) {
+      // Insertion sort: the rim members are stored in reference angular order (rev_set.h),
+      // so the keys arrive nearly sorted (up to a cyclic shift of a few entries).
+      auto less = [](const SortKey& p, const SortKey& q) {
         return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
-      });
+      };
+      for (std::size_t k = 1; k < keys.size(); ++k) {
+        const SortKey key = keys[k];
+        std::size_t j = k;
+        for (; j > 0 && less(key, keys[j - 1]); --j)
+          keys[j] = keys[j - 1];
+        keys[j] = key;
+      }
       auto& sorted = scratch.sorted;
       sorted.resize(b.size());
       for (std::size_t k = 0; k < b.size(); ++k)

@@ -21,7 +21,10 @@ double mean_equal_area_diameter(const micro::ContactNetworkSnapshot& s) {
   return sum / static_cast<double>(n);
 }
 
-int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_centre, int size_tag) {
+int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_centre, int size_tag,
+                double rim_width) {
+  if (!(rim_width >= 0))
+    rim_width = radius;
   const int n = static_cast<int>(reference_centre.size());
   if (basis < 0 || basis >= n)
     throw std::invalid_argument("RevSet::add: basis grain " + std::to_string(basis) +
@@ -46,6 +49,19 @@ int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_cen
       m.emplace_back((reference_centre[g] - c).norm(), g);
   std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  // The rim (a prefix now) in angular order: the evaluator then meets the boundary particles
+  // nearly in polygon order and its insertion sort costs little.
+  const auto rim_end =
+      std::find_if(m.begin(), m.end(), [&](const auto& e) { return e.first < radius - rim_width; });
+  std::stable_sort(m.begin(), rim_end, [&](const auto& a, const auto& b) {
+    const Vec2 da = reference_centre[a.second] - c, db = reference_centre[b.second] - c;
+    // Angles in [0, 2 pi), starting on the +x axis like the evaluator's pseudo-angle.
+    auto angle = [](const Vec2& v) {
+      const double t = std::atan2(v.y(), v.x());
+      return t < 0 ? t + 2 * M_PI : t;
+    };
+    return angle(da) < angle(db);
   });
   for (const auto& [dist, g] : m) {
     members_.push_back(g);

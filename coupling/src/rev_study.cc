@@ -145,7 +145,7 @@ void run_rev_study(const RevStudyOptions& o) {
     if (n < 1)
       throw std::runtime_error("REV size " + std::to_string(n) + " must be >= 1");
     for (int g : basis)
-      revs.add(g, 0.5 * n * d, ref.centre, n);
+      revs.add(g, 0.5 * n * d, ref.centre, n, 2.5 * d);
   }
   const std::size_t nb = basis.size(), ns = o.sizes.size(), nt = files.size();
   log << "REV study: " << ref.grain_count() << " grains, d = " << d << " m, " << nb

@@ -27,8 +27,12 @@ class RevSet {
 public:
   /// Adds an REV around grain `basis` with radius `radius` [m]; members are the grains g with
   /// |reference_centre[g] - reference_centre[basis]| < radius (the basis grain always belongs).
-  /// `size_tag` is a free label (e.g. the n of REV_n). Returns the REV's index.
-  int add(int basis, double radius, const std::vector<Vec2>& reference_centre, int size_tag = 0);
+  /// `size_tag` is a free label (e.g. the n of REV_n). `rim_width` [m] only affects speed:
+  /// members within it of the circle are stored in angular order, so that the boundary
+  /// particles come out nearly sorted (about 2.5 d is right; the default, the radius, stores
+  /// all members so). Returns the REV's index.
+  int add(int basis, double radius, const std::vector<Vec2>& reference_centre, int size_tag = 0,
+          double rim_width = -1);
 
   int size() const { return static_cast<int>(basis_.size()); }
   int grain_count() const { return grain_count_; }
@@ -36,8 +40,9 @@ public:
   double radius(int r) const { return radius_[r]; }
   int size_tag(int r) const { return tag_[r]; }
   int member_count(int r) const { return member_offset_[r + 1] - member_offset_[r]; }
-  /// Members of REV r, sorted by decreasing reference distance from the basis particle (ties
-  /// by grain id): the evaluator visits the rim first and can stop early.
+  /// Members of REV r: first those with reference distance >= radius - rim_width from the
+  /// basis particle, in order of their reference angle about it; then the others by decreasing
+  /// reference distance (ties by grain id).
   const std::int32_t* members_begin(int r) const { return members_.data() + member_offset_[r]; }
   const std::int32_t* members_end(int r) const { return members_.data() + member_offset_[r + 1]; }
   /// Reference distance of each member from the basis particle, parallel to the members [m].
