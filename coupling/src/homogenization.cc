@@ -83,18 +83,20 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
   }
   for (std::size_t g = 0; g < grains; ++g)
     adj_offset_[g + 1] += adj_offset_[g];
-  // Reach S: the largest reference distance between two grains in contact now. A member at
-  // reference distance rho from the basis particle with rho + S < r_R has, by the triangle
-  // inequality, only members as partners: it cannot be a boundary particle, unless it touches
-  // a wall (flagged separately). Exact, whatever the deformation since the reference state.
+  // Reach s_g: the largest reference distance from grain g to a grain it touches now (infinite
+  // for a grain touching a wall). A member at reference distance rho from the basis particle
+  // with rho + s_g < r_R has, by the triangle inequality, only members as partners: it cannot
+  // be a boundary particle. Exact, whatever the deformation since the reference state.
   const std::vector<Vec2>& ref = revs_->reference_centre();
-  wall_grain_.assign(grains, 0);
-  reach_ = 0;
+  reach_.assign(grains, 0.0);
   for (const auto& c : contacts) {
-    if (c.j < 0)
-      wall_grain_[c.i] = 1;
-    else
-      reach_ = std::max(reach_, (ref[c.i] - ref[c.j]).norm());
+    if (c.j < 0) {
+      reach_[c.i] = std::numeric_limits<double>::infinity();
+    } else {
+      const double s = (ref[c.i] - ref[c.j]).norm();
+      reach_[c.i] = std::max(reach_[c.i], s);
+      reach_[c.j] = std::max(reach_[c.j], s);
+    }
   }
   adjacency_.resize(adj_offset_[grains]);
   adj_slot_.resize(adj_offset_[grains]);
@@ -168,12 +170,11 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       const std::int32_t* members = revs.members_begin(r);
       const double* rho = revs.member_distance_begin(r);
       const int nm = revs.member_count(r);
-      const double rim = revs.radius(r) * (1 - 1e-12) - reach_;
+      const double radius_r = revs.radius(r) * (1 - 1e-12); // round-off margin
       for (int k = 0; k < nm; ++k) {
         const int g = members[k];
-        // Beyond the reach of the rim only wall grains can be boundary particles. The
-        // Love-Weber form needs every member.
-        if (!options.love_weber && rho[k] < rim && !wall_grain_[g])
+        // Out of reach of the rim: an interior member (the Love-Weber form needs them all).
+        if (!options.love_weber && rho[k] + reach_[g] < radius_r)
           continue;
         const Vec2 xg = centre[g];
         Vec2 f_ext(0, 0), residual(0, 0);

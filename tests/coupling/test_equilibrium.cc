@@ -182,3 +182,41 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
     EXPECT_EQ(one[k].boundary_particles, live[k].boundary_particles) << k;
   }
 }
+
+TEST(HomogenizationAtRest, SkippingInteriorMembersIsExactForFarContacts) {
+  // Contacts between grains far apart in the reference state (as after large shear) defeat
+  // the reach bound locally; the fast path must still find every boundary particle.
+  const auto& p = test::relaxed_packing();
+  micro::ContactNetworkSnapshot s = p.snapshot;
+  const int n = static_cast<int>(s.grain_count());
+  for (int k = 0; k < 40; ++k) {
+    micro::SnapshotContact c;
+    c.i = (37 * k) % n;
+    c.j = (101 * k + n / 2) % n;
+    if (c.i == c.j)
+      continue;
+    c.point = 0.5 * (s.centre[c.i] + s.centre[c.j]);
+    c.force = Vec2(std::sin(k), std::cos(3.0 * k));
+    s.contacts.push_back(c);
+  }
+  const RevSet revs = revs_of(s, p.mean_diameter, {3, 5, 9});
+  Homogenizer h(revs);
+  std::vector<RevResult> full, fast;
+  h.evaluate(s, full, {true, 1});
+  h.evaluate(s, fast, {false, 2});
+  int changed = 0;
+  for (std::size_t k = 0; k < full.size(); ++k) {
+    ASSERT_EQ(full[k].boundary_particles, fast[k].boundary_particles) << k;
+    ASSERT_EQ(full[k].status, fast[k].status);
+    if (full[k].status == RevStatus::ok) {
+      EXPECT_EQ(full[k].stress, fast[k].stress) << k;
+      EXPECT_EQ(full[k].couple_stress, fast[k].couple_stress) << k;
+    }
+  }
+  // ... and the far contacts did make new boundary particles somewhere.
+  std::vector<RevResult> before;
+  h.evaluate(p.snapshot, before);
+  for (std::size_t k = 0; k < full.size(); ++k)
+    changed += before[k].boundary_particles != full[k].boundary_particles;
+  EXPECT_GT(changed, 10);
+}

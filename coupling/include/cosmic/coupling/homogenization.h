@@ -112,9 +112,8 @@ private:
   const RevSet* revs_;
   std::vector<std::int32_t> adj_offset_; ///< grain g: adjacency_[adj_offset_[g] ..[g+1])
   std::vector<GrainContact> adjacency_;
-  std::vector<std::int32_t> adj_slot_;    ///< per entry: the other grain, or N for a wall
-  std::vector<unsigned char> wall_grain_; ///< grain g touches a wall
-  double reach_ = 0; ///< largest reference distance of two grains in contact [m]
+  std::vector<std::int32_t> adj_slot_; ///< per entry: the other grain, or N for a wall
+  std::vector<double> reach_;          ///< per grain: largest reference distance to a partner [m]
   std::vector<std::vector<std::int32_t>> stamp_; ///< per thread: grain -> REV marker
   std::vector<Vec2> live_centre_;
   std::vector<micro::SnapshotContact> live_contacts_;
