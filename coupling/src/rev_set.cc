@@ -43,29 +43,31 @@ int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_cen
   grain_count_ = n;
   const Vec2 c = reference_centre[basis];
   const double r2 = radius * radius;
-  std::vector<std::pair<double, int>> m;
-  for (int g = 0; g < n; ++g)
-    if (g == basis || (reference_centre[g] - c).squaredNorm() < r2)
-      m.emplace_back((reference_centre[g] - c).norm(), g);
-  std::sort(m.begin(), m.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  struct Member {
+    double distance, angle; ///< reference distance and angle in [0, 2 pi) about the basis
+    int grain;
+  };
+  std::vector<Member> m;
+  for (int g = 0; g < n; ++g) {
+    const Vec2 v = reference_centre[g] - c;
+    if (g == basis || v.squaredNorm() < r2) {
+      // Angles start on the +x axis, like the evaluator's pseudo-angle.
+      const double t = std::atan2(v.y(), v.x());
+      m.push_back({v.norm(), t < 0 ? t + 2 * M_PI : t, g});
+    }
+  }
+  std::sort(m.begin(), m.end(), [](const Member& a, const Member& b) {
+    return a.distance != b.distance ? a.distance > b.distance : a.grain < b.grain;
   });
   // The rim (a prefix now) in angular order: the evaluator then meets the boundary particles
   // nearly in polygon order and its insertion sort costs little.
-  const auto rim_end =
-      std::find_if(m.begin(), m.end(), [&](const auto& e) { return e.first < radius - rim_width; });
-  std::stable_sort(m.begin(), rim_end, [&](const auto& a, const auto& b) {
-    const Vec2 da = reference_centre[a.second] - c, db = reference_centre[b.second] - c;
-    // Angles in [0, 2 pi), starting on the +x axis like the evaluator's pseudo-angle.
-    auto angle = [](const Vec2& v) {
-      const double t = std::atan2(v.y(), v.x());
-      return t < 0 ? t + 2 * M_PI : t;
-    };
-    return angle(da) < angle(db);
-  });
-  for (const auto& [dist, g] : m) {
-    members_.push_back(g);
-    member_distance_.push_back(dist);
+  const auto rim_end = std::find_if(
+      m.begin(), m.end(), [&](const Member& e) { return e.distance < radius - rim_width; });
+  std::stable_sort(m.begin(), rim_end,
+                   [](const Member& a, const Member& b) { return a.angle < b.angle; });
+  for (const Member& e : m) {
+    members_.push_back(e.grain);
+    member_distance_.push_back(e.distance);
   }
   member_offset_.push_back(static_cast<std::int64_t>(members_.size()));
   basis_.push_back(basis);
