@@ -108,6 +108,15 @@ def main(argv):
         ax.plot(bx[idx], by[idx], "o", ms=9, mfc="none", mec=c, mew=2, label=lab)
         for n, ls in zip(sizes, ("-", "--")):
             ax.add_patch(plt.Circle((bx[idx], by[idx]), 1e3 * n * d / 2, fill=False, ec=c, ls=ls))
+    ref = os.path.join(a.biaxial, "snapshots", "snapshot_0000.bin")
+    if os.path.exists(ref):  # the walls of the reference state
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        from cosmic_snapshot import read_snapshot
+
+        w = 1e3 * np.asarray(read_snapshot(ref).wall_position, dtype=float)
+        ax.plot([w[0], w[1], w[1], w[0], w[0]], [w[2], w[2], w[3], w[3], w[2]], "k-", lw=1)
+        ax.set_xlim(w[0] - 1, w[1] + 1)
+        ax.set_ylim(w[2] - 1, w[3] + 1)
     ax.set_aspect("equal")
     ax.set_xlabel("x1 [mm]")
     ax.set_ylabel("x2 [mm]")
