@@ -12,7 +12,8 @@ and the biaxial run's response.csv. Writes into FIGDIR (default <rev_study folde
   fig9a/9b_asymmetry_rev<n>.png         |<T>12 - <T>21| vs eps22, inside / outside
   fig10_map_rev<n0>.png, fig11_map_rev<n1>.png   maps of |<M>| at four instants around the
       first band, each basis particle's value averaged over the basis particles within
-      --smoothing mean grain diameters (default 2), at the reference positions.
+      --smoothing mean grain diameters (default 2), at the reference positions; one colour
+      scale for both (the 99th percentile of the first size).
   fig12_band_vs_rest.png      population view: mean |<M>| and |<T>12 - <T>21| over the REVs
       whose basis particle lies in the band (top 10 % of the rotation measure of
       band_measure.csv) and over the rest (bottom 50 %), for each size; printed as a table.
@@ -187,6 +188,7 @@ def main(argv):
     X = np.stack([num(basis["x"]), num(basis["y"])], axis=1)
     r2 = (a.smoothing * d) ** 2
     nbr = [np.nonzero(((X - X[k]) ** 2).sum(axis=1) <= r2)[0] for k in range(len(X))]
+    common_vmax = None  # one colour scale for both maps, set by the smaller REV
     for fig_no, n in zip((10, 11), sizes[:2]):
         rev = revs[n]
         vals = []
@@ -197,7 +199,9 @@ def main(argv):
             v = np.full(len(X), np.nan)
             v[idx] = m
             vals.append(np.array([np.nanmean(v[nb]) for nb in nbr]))
-        vmax = np.nanpercentile(np.concatenate(vals), 99)
+        if common_vmax is None:
+            common_vmax = np.nanpercentile(np.concatenate(vals), 99)
+        vmax = common_vmax
         fig, axs = plt.subplots(1, 4, figsize=(12, 6), sharey=True)
         for ax, s, v in zip(axs, inst, vals):
             sc = ax.scatter(bx, by, c=v, s=6, cmap="viridis", vmin=0, vmax=vmax)
