@@ -213,7 +213,7 @@ void Runner::progress(bool force) {
     const double strain_per_step =
         test_.compression_strain_rate() * test_.sample().parameters().time_step;
     const double steps_left = (test_.parameters().final_strain - strain) / strain_per_step;
-    const double left = steps_left / std::max(rate, 1e-9);
+    const double left = std::max(steps_left, 0.0) / std::max(rate, 1e-9);
     std::snprintf(line, sizeof line,
                   "compression    step %9lld  eps22 %6.3f %%  T22 %8.1f kPa  T11 %7.1f kPa  "
                   "%6.0f steps/s  elapsed %s  left ~%s",
