@@ -2,6 +2,11 @@
 if(COSMIC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+# Header-only command-line helpers shared by the apps.
+add_library(cosmic_app_cli INTERFACE)
+target_include_directories(cosmic_app_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+add_library(cosmic::app_cli ALIAS cosmic_app_cli)
+
 if(COSMIC_WITH_DEALII)
   add_subdirectory(dem)
   add_subdirectory(rev)

@@ -5,4 +5,4 @@ target_include_directories(cosmic_dem_app_parameters PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(cosmic_dem_app_parameters PUBLIC cosmic::micro cosmic::dealii PRIVATE cosmic::warnings)
 
 add_executable(dem_biaxial dem_biaxial.cc)
-target_link_libraries(dem_biaxial PRIVATE cosmic::dem_app_parameters cosmic::warnings)
+target_link_libraries(dem_biaxial PRIVATE cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)

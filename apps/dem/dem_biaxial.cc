@@ -7,6 +7,7 @@
 // Exit status: 0 finished, 1 bad input or error, 2 stopped with a checkpoint (--max-steps),
 // 3 numerical blow-up, 130/143 interrupted by SIGINT/SIGTERM (checkpoint written).
 #include "biaxial_parameters.h"
+#include "cli.h"
 
 #include <csignal>
 #include <iostream>
@@ -46,23 +47,13 @@ int main(int argc, char** argv) {
       else if (arg == "--print-parameters")
         print = true;
       else if ((arg == "--threads" || arg == "--max-steps") && a + 1 < argc) {
-        const std::string v = argv[++a];
-        std::size_t used = 0;
-        long n = -1;
-        try {
-          n = std::stol(v, &used);
-        } catch (...) {
-        }
-        if (used != v.size() || n < (arg == "--threads" ? 1 : 0)) {
-          std::cerr << "error: " << arg << " needs a "
-                    << (arg == "--threads" ? "positive" : "non-negative") << " integer, got '" << v
-                    << "'\n";
+        const auto n = apps::integer_option(arg, argv[++a], arg == "--threads" ? 1 : 0);
+        if (!n)
           return 1;
-        }
         if (arg == "--threads")
-          threads = static_cast<int>(n);
+          threads = static_cast<int>(*n);
         else
-          max_steps = n;
+          max_steps = *n;
       } else if (!arg.empty() && arg[0] == '-')
         return usage(argv[0]);
       else if (file.empty())

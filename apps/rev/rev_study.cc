@@ -6,6 +6,7 @@
 // Without a file the declared defaults are used (they equal apps/rev/rev_study.prm).
 // Exit status: 0 done, 1 bad input or error (the message names the entry or the file).
 #include "../dem/biaxial_parameters.h"
+#include "cli.h"
 
 #include <cosmic/coupling/rev_study.h>
 #include <deal.II/base/parameter_handler.h>
@@ -124,16 +125,10 @@ int main(int argc, char** argv) {
       else if ((arg == "--input" || arg == "--output") && a + 1 < argc)
         (arg == "--input" ? input : output) = argv[++a];
       else if (arg == "--threads" && a + 1 < argc) {
-        const std::string v = argv[++a];
-        std::size_t used = 0;
-        try {
-          threads = std::stoi(v, &used);
-        } catch (...) {
-        }
-        if (used != v.size() || threads < 1) {
-          std::cerr << "error: --threads needs a positive integer, got '" << v << "'\n";
+        const auto n = apps::integer_option(arg, argv[++a], 1);
+        if (!n)
           return 1;
-        }
+        threads = static_cast<int>(*n);
       } else if (!arg.empty() && arg[0] == '-')
         return usage(argv[0]);
       else if (file.empty())

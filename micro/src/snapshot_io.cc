@@ -239,16 +239,23 @@ void check_run_id(const SnapshotHeader& h, std::optional<std::uint64_t> expected
                      hex64(*expected_run_id));
 }
 
-} // namespace
-
-SnapshotHeader read_snapshot_header(const std::string& path,
-                                    std::optional<std::uint64_t> expected_run_id) {
-  std::ifstream in(path, std::ios::binary);
+/// Opens `path` for binary reading and returns its size; refuses (naming it) if it cannot.
+std::streamoff open_for_reading(const std::string& path, std::ifstream& in) {
+  in.open(path, std::ios::binary);
   if (!in)
     refuse(path, std::string("cannot open: ") + std::strerror(errno));
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::streamoff>(in.tellg());
   in.seekg(0, std::ios::beg);
+  return size;
+}
+
+} // namespace
+
+SnapshotHeader read_snapshot_header(const std::string& path,
+                                    std::optional<std::uint64_t> expected_run_id) {
+  std::ifstream in;
+  const std::streamoff size = open_for_reading(path, in);
   std::string head(static_cast<std::size_t>(std::min<std::streamoff>(
                        std::max<std::streamoff>(size, 0), snapshot_header_bytes)),
                    '\0');
@@ -306,12 +313,8 @@ ContactNetworkSnapshot decode_snapshot(std::string_view bytes, const std::string
 
 ContactNetworkSnapshot read_snapshot(const std::string& path,
                                      std::optional<std::uint64_t> expected_run_id) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    refuse(path, std::string("cannot open: ") + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::streamoff>(in.tellg());
-  in.seekg(0, std::ios::beg);
+  std::ifstream in;
+  const std::streamoff size = open_for_reading(path, in);
   std::string image(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
   if (size < 0 || !in.read(image.data(), size))
     refuse(path, std::string("read error: ") + std::strerror(errno));

@@ -1,0 +1,30 @@
+#pragma once
+/// @file cli.h
+/// Command-line helpers shared by the apps.
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+namespace cosmic::apps {
+
+/// Parses the value of an integer option such as "--threads 2"; prints an error naming the
+/// option and returns nothing if the value is not an integer >= min.
+inline std::optional<long> integer_option(const std::string& option, const std::string& value,
+                                          long min) {
+  std::size_t used = 0;
+  long n = 0;
+  try {
+    n = std::stol(value, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used == 0 || used != value.size() || n < min) {
+    std::cerr << "error: " << option << " needs an integer >= " << min << ", got '" << value
+              << "'\n";
+    return std::nullopt;
+  }
+  return n;
+}
+
+} // namespace cosmic::apps
