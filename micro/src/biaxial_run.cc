@@ -6,7 +6,6 @@
 #include <cosmic/micro/snapshot_io.h>
 #include <cosmic/micro/vtk_output.h>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
