@@ -3,7 +3,6 @@
 #include <cosmic/coupling/homogenization.h>
 #include <cosmic/micro/sample.h>
 #include <limits>
-#include <omp.h>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +39,27 @@ double pseudo_angle(const Vec2& v) {
     return 0.0;
   const double p = v.x() / s; // in [-1, 1], decreasing with the angle on the upper half
   return v.y() >= 0 ? 1.0 - p : 3.0 + p;
+}
+
+/// Sums of force and moment over the contacts [a, e) of a member with grains outside the REV
+/// (reference centre `centre`, squared radius `r2`) and walls; whether there was any. Without
+/// branches on the member test: most contacts of a rim member are internal, unpredictably.
+template <class Contact>
+bool external_sums(const Contact* a, const Contact* e, const Vec2& centre, double r2, Vec2& f,
+                   double& mbar) {
+  double fx = 0, fy = 0, m = 0;
+  int external = 0;
+  for (; a != e; ++a) {
+    const int out = !inside_rev(a->other_reference, centre, r2);
+    const double w = out; // 0 or 1, no branch
+    fx += w * a->force.x();
+    fy += w * a->force.y();
+    m += w * a->moment;
+    external |= out;
+  }
+  f = Vec2(fx, fy);
+  mbar = m;
+  return external != 0;
 }
 
 void set_nan(RevResult& r) {
@@ -88,30 +108,50 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
   // with rho + s_g < r_R has, by the triangle inequality, only members as partners: it cannot
   // be a boundary particle. Exact, whatever the deformation since the reference state.
   const std::vector<Vec2>& ref = revs_->reference_centre();
+  constexpr double inf = std::numeric_limits<double>::infinity();
   reach_.assign(grains, 0.0);
   for (const auto& c : contacts) {
     if (c.j < 0) {
-      reach_[c.i] = std::numeric_limits<double>::infinity();
+      reach_[c.i] = inf;
     } else {
       const double s = (ref[c.i] - ref[c.j]).norm();
       reach_[c.i] = std::max(reach_[c.i], s);
       reach_[c.j] = std::max(reach_[c.j], s);
     }
   }
+  // The cap: a reach that bounds all grains but the 2 % reaching farthest (and the wall-touching
+  // ones). Those are flagged; the evaluator stops its decreasing-distance scan of an REV's
+  // members where rho + cap < r_R and picks up only flagged members beyond. A few far contacts
+  // (large shear since the reference state) so do not slow down every REV.
+  reach_work_.clear();
+  for (double s : reach_)
+    if (s < inf)
+      reach_work_.push_back(s);
+  reach_cap_ = 0;
+  if (!reach_work_.empty()) {
+    const auto q =
+        reach_work_.begin() + static_cast<std::ptrdiff_t>(0.98 * (reach_work_.size() - 1));
+    std::nth_element(reach_work_.begin(), q, reach_work_.end());
+    reach_cap_ = *q;
+  }
+  far_reaching_.resize(grains);
+  for (std::size_t g = 0; g < grains; ++g)
+    far_reaching_[g] = reach_[g] > reach_cap_;
+
   adjacency_.resize(adj_offset_[grains]);
-  adj_slot_.resize(adj_offset_[grains]);
+  links_.resize(adj_offset_[grains]);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
   // Each grain's view of its contacts, precomputed once per instant: the force on it and its
-  // moment about the grain's own centre do not depend on the REV, only the member test does.
+  // moment about the grain's own centre do not depend on the REV, only the member test does,
+  // and that reads the partner's reference centre (a wall's is at infinity: never a member).
+  const Vec2 wall_reference(inf, inf);
   for (const auto& c : contacts) {
-    // Walls point to the extra stamp slot n, which never holds an REV index.
-    adj_slot_[fill[c.i]] = c.j < 0 ? n : c.j;
-    adjacency_[fill[c.i]++] = {c.j, c.i < c.j || c.j < 0, -c.force,
+    links_[fill[c.i]] = {c.j, c.i < c.j || c.j < 0};
+    adjacency_[fill[c.i]++] = {c.j < 0 ? wall_reference : ref[c.j], -c.force,
                                micro::cross(c.point - centre[c.i], Vec2(-c.force))};
     if (c.j >= 0) {
-      adj_slot_[fill[c.j]] = c.i;
-      adjacency_[fill[c.j]++] = {c.i, c.j < c.i, c.force,
-                                 micro::cross(c.point - centre[c.j], c.force)};
+      links_[fill[c.j]] = {c.i, c.j < c.i};
+      adjacency_[fill[c.j]++] = {ref[c.i], c.force, micro::cross(c.point - centre[c.j], c.force)};
     }
   }
 }
@@ -142,27 +182,20 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
                                 std::to_string(revs.grain_count()));
   build_adjacency(centre, contacts);
   const int threads = std::max(1, options.threads);
-  if (static_cast<int>(stamp_.size()) < threads)
-    stamp_.resize(threads);
-  for (auto& s : stamp_)
-    if (s.size() != centre.size() + 1)
-      s.assign(centre.size() + 1, -1);
   results.resize(revs.size());
   const int nrev = revs.size();
+  const std::vector<Vec2>& ref = revs.reference_centre();
 
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<std::int32_t>& stamp = stamp_[omp_get_thread_num()];
     Scratch scratch;
 #pragma omp for schedule(dynamic, 16)
     for (int r = 0; r < nrev; ++r) {
       RevResult& out = results[r];
       out = RevResult{};
-      // The REV index marks membership; stamps left by earlier evaluations of the same REV
-      // are rewritten here, and no other REV uses the value r.
-      for (const std::int32_t* m = revs.members_begin(r); m != revs.members_end(r); ++m)
-        stamp[*m] = r;
       const Vec2 origin = centre[revs.basis(r)];
+      const Vec2 ref_centre = ref[revs.basis(r)];
+      const double r2 = revs.radius(r) * revs.radius(r);
       scratch.boundary.clear();
       scratch.member_x.clear();
       scratch.member_residual.clear();
@@ -171,44 +204,47 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       const double* rho = revs.member_distance_begin(r);
       const int nm = revs.member_count(r);
       const double radius_r = revs.radius(r) * (1 - 1e-12); // round-off margin
-      for (int k = 0; k < nm; ++k) {
+      // Member k: its sums over contacts with non-members; a boundary particle if it has any.
+      auto visit = [&](int k) {
         const int g = members[k];
-        // Out of reach of the rim: an interior member (the Love-Weber form needs them all).
-        if (!options.love_weber && rho[k] + reach_[g] < radius_r)
-          continue;
-        const Vec2 xg = centre[g];
-        Vec2 f_ext(0, 0), residual(0, 0);
+        Vec2 f(0, 0);
         double mbar = 0;
-        bool boundary = false;
-        if (options.love_weber) {
+        if (external_sums(adjacency_.data() + adj_offset_[g],
+                          adjacency_.data() + adj_offset_[g + 1], ref_centre, r2, f, mbar))
+          scratch.boundary.push_back({centre[g] - origin, f, mbar, 0.0});
+      };
+      // Whether member k may touch a non-member (reach bound, see build_adjacency).
+      auto may_touch_outside = [&](int k) { return rho[k] + reach_[members[k]] >= radius_r; };
+      if (options.love_weber) {
+        // All members, in member order (as the fast path below, so that the sums agree).
+        for (int k = 0; k < nm; ++k) {
+          visit(k);
+          const int g = members[k];
+          const Vec2 xg = centre[g];
+          Vec2 residual(0, 0);
           for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a) {
             const GrainContact& c = adjacency_[a];
             residual += c.force;
-            if (stamp[adj_slot_[a]] != r) {
-              f_ext += c.force;
-              mbar += c.moment;
-              boundary = true;
-            } else if (c.first) {
-              lw += c.force * (centre[c.other] - xg).transpose();
-            }
+            if (links_[a].first && inside_rev(c.other_reference, ref_centre, r2))
+              lw += c.force * (centre[links_[a].other] - xg).transpose();
           }
-        } else {
-          // The hot path of the REV study: most contacts of an REV_19 member are internal, so
-          // only the compact slot array is read for them.
-          for (int a = adj_offset_[g]; a < adj_offset_[g + 1]; ++a)
-            if (stamp[adj_slot_[a]] != r) {
-              const GrainContact& c = adjacency_[a];
-              f_ext += c.force;
-              mbar += c.moment;
-              boundary = true;
-            }
-        }
-        if (boundary)
-          scratch.boundary.push_back({xg - origin, f_ext, mbar, 0.0});
-        if (options.love_weber) {
           scratch.member_x.push_back(xg - origin);
           scratch.member_residual.push_back(residual);
         }
+      } else {
+        // The rim (angular order), then the decreasing-distance tail down to where no grain
+        // within the reach cap can touch the outside, then the far-reaching grains below it.
+        const int tail = revs.tail_begin(r);
+        int k = 0;
+        for (; k < tail; ++k)
+          if (may_touch_outside(k))
+            visit(k);
+        for (; k < nm && rho[k] + reach_cap_ >= radius_r; ++k)
+          if (may_touch_outside(k))
+            visit(k);
+        for (; k < nm; ++k)
+          if (far_reaching_[members[k]] && may_touch_outside(k))
+            visit(k);
       }
       out.members = revs.member_count(r);
       out.boundary_particles = static_cast<int>(scratch.boundary.size());

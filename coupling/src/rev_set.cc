@@ -49,8 +49,8 @@ int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_cen
   };
   std::vector<Member> m;
   for (int g = 0; g < n; ++g) {
-    const Vec2 v = reference_centre[g] - c;
-    if (g == basis || v.squaredNorm() < r2) {
+    if (g == basis || inside_rev(reference_centre[g], c, r2)) {
+      const Vec2 v = reference_centre[g] - c;
       // Angles start on the +x axis, like the evaluator's pseudo-angle.
       const double t = std::atan2(v.y(), v.x());
       m.push_back({v.norm(), t < 0 ? t + 2 * M_PI : t, g});
@@ -65,6 +65,7 @@ int RevSet::add(int basis, double radius, const std::vector<Vec2>& reference_cen
       m.begin(), m.end(), [&](const Member& e) { return e.distance < radius - rim_width; });
   std::stable_sort(m.begin(), rim_end,
                    [](const Member& a, const Member& b) { return a.angle < b.angle; });
+  tail_begin_.push_back(static_cast<std::int32_t>(rim_end - m.begin()));
   for (const Member& e : m) {
     members_.push_back(e.grain);
     member_distance_.push_back(e.distance);

@@ -18,12 +18,13 @@ using micro::Vec2;
 namespace {
 
 /// REV_n around every grain at least n/2 + 1 diameters from the walls (and REV_n around some
-/// grains next to them, which then hold wall contacts).
-RevSet revs_of(const ContactNetworkSnapshot& s, double d, std::initializer_list<double> sizes) {
+/// grains next to them, which then hold wall contacts). `rim_width` < 0: the whole REV is rim.
+RevSet revs_of(const ContactNetworkSnapshot& s, double d, std::initializer_list<double> sizes,
+               double rim_width = -1) {
   RevSet revs;
   for (double n : sizes)
     for (int g = 0; g < static_cast<int>(s.grain_count()); g += 3)
-      revs.add(g, 0.5 * n * d, s.centre, static_cast<int>(n));
+      revs.add(g, 0.5 * n * d, s.centre, static_cast<int>(n), rim_width);
   return revs;
 }
 
@@ -160,12 +161,16 @@ TEST(HomogenizationAtRest, TranslationChangesNothingRotationRotatesTheStress) {
 TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
   const auto& p = test::relaxed_packing();
   const RevSet revs = revs_of(p.snapshot, p.mean_diameter, {5, 9});
-  Homogenizer h(revs);
-  std::vector<RevResult> one, two, live, fast;
+  // A thin rim: the fast path stops its tail scan early and must pick up the wall-touching
+  // members deep inside the REVs next to the walls.
+  const RevSet thin_rim = revs_of(p.snapshot, p.mean_diameter, {5, 9}, 0.5 * p.mean_diameter);
+  Homogenizer h(revs), h_thin(thin_rim);
+  std::vector<RevResult> one, two, live, fast, fast_thin;
   h.evaluate(p.snapshot, one, {true, 1});
   // Without Love-Weber the evaluator skips members that cannot touch a non-member; the
   // boundary particles and the averages must be the same to the bit.
   h.evaluate(p.snapshot, fast, {false, 1});
+  h_thin.evaluate(p.snapshot, fast_thin, {false, 1});
   h.evaluate(p.snapshot, two, {true, 2});
   h.evaluate(p.sample, live, {true, 1});
   ASSERT_EQ(one.size(), two.size());
@@ -180,43 +185,54 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
     EXPECT_EQ(one[k].couple_stress, fast[k].couple_stress) << k;
     EXPECT_EQ(one[k].boundary_particles, fast[k].boundary_particles) << k;
     EXPECT_EQ(one[k].boundary_particles, live[k].boundary_particles) << k;
+    EXPECT_EQ(one[k].boundary_particles, fast_thin[k].boundary_particles) << k;
+    EXPECT_EQ(one[k].stress, fast_thin[k].stress) << k;
+    EXPECT_EQ(one[k].couple_stress, fast_thin[k].couple_stress) << k;
   }
 }
 
 TEST(HomogenizationAtRest, SkippingInteriorMembersIsExactForFarContacts) {
   // Contacts between grains far apart in the reference state (as after large shear) defeat
-  // the reach bound locally; the fast path must still find every boundary particle.
+  // the reach bound locally; the fast path must still find every boundary particle. With 40
+  // far contacts they raise the reach cap (most REVs scan their whole tail); with 2 they stay
+  // below the 2 % of farthest-reaching grains and are picked up past the cap.
   const auto& p = test::relaxed_packing();
-  micro::ContactNetworkSnapshot s = p.snapshot;
-  const int n = static_cast<int>(s.grain_count());
-  for (int k = 0; k < 40; ++k) {
-    micro::SnapshotContact c;
-    c.i = (37 * k) % n;
-    c.j = (101 * k + n / 2) % n;
-    if (c.i == c.j)
-      continue;
-    c.point = 0.5 * (s.centre[c.i] + s.centre[c.j]);
-    c.force = Vec2(std::sin(k), std::cos(3.0 * k));
-    s.contacts.push_back(c);
-  }
-  const RevSet revs = revs_of(s, p.mean_diameter, {3, 5, 9});
-  Homogenizer h(revs);
-  std::vector<RevResult> full, fast;
-  h.evaluate(s, full, {true, 1});
-  h.evaluate(s, fast, {false, 2});
-  int changed = 0;
-  for (std::size_t k = 0; k < full.size(); ++k) {
-    ASSERT_EQ(full[k].boundary_particles, fast[k].boundary_particles) << k;
-    ASSERT_EQ(full[k].status, fast[k].status);
-    if (full[k].status == RevStatus::ok) {
-      EXPECT_EQ(full[k].stress, fast[k].stress) << k;
-      EXPECT_EQ(full[k].couple_stress, fast[k].couple_stress) << k;
+  const int n = static_cast<int>(p.snapshot.grain_count());
+  for (int far : {40, 2}) {
+    micro::ContactNetworkSnapshot s = p.snapshot;
+    for (int k = 0; k < far; ++k) {
+      micro::SnapshotContact c;
+      c.i = (37 * k) % n;
+      c.j = (101 * k + n / 2) % n;
+      if (c.i == c.j)
+        continue;
+      c.point = 0.5 * (s.centre[c.i] + s.centre[c.j]);
+      c.force = Vec2(std::sin(k), std::cos(3.0 * k));
+      s.contacts.push_back(c);
     }
+    const RevSet revs = revs_of(s, p.mean_diameter, {3, 5, 9});
+    const RevSet thin_rim = revs_of(s, p.mean_diameter, {3, 5, 9}, 0.5 * p.mean_diameter);
+    Homogenizer h(revs), h_thin(thin_rim);
+    std::vector<RevResult> full, fast, fast_thin;
+    h.evaluate(s, full, {true, 1});
+    h.evaluate(s, fast, {false, 2});
+    h_thin.evaluate(s, fast_thin, {false, 1});
+    for (std::size_t k = 0; k < full.size(); ++k) {
+      for (const auto* f : {&fast, &fast_thin}) {
+        ASSERT_EQ(full[k].boundary_particles, (*f)[k].boundary_particles) << far << ' ' << k;
+        ASSERT_EQ(full[k].status, (*f)[k].status);
+        if (full[k].status == RevStatus::ok) {
+          EXPECT_EQ(full[k].stress, (*f)[k].stress) << k;
+          EXPECT_EQ(full[k].couple_stress, (*f)[k].couple_stress) << k;
+        }
+      }
+    }
+    // ... and the far contacts did make new boundary particles somewhere.
+    std::vector<RevResult> before;
+    h.evaluate(p.snapshot, before);
+    int changed = 0;
+    for (std::size_t k = 0; k < full.size(); ++k)
+      changed += before[k].boundary_particles != full[k].boundary_particles;
+    EXPECT_GT(changed, far == 40 ? 10 : 1) << far;
   }
-  // ... and the far contacts did make new boundary particles somewhere.
-  std::vector<RevResult> before;
-  h.evaluate(p.snapshot, before);
-  for (std::size_t k = 0; k < full.size(); ++k)
-    changed += before[k].boundary_particles != full[k].boundary_particles;
-  EXPECT_GT(changed, 10);
 }

@@ -99,12 +99,16 @@ public:
                 const HomogenizationOptions& options = {});
 
 private:
-  /// One contact seen from one of its grains.
+  /// One contact seen from one of its grains: what the boundary sums read.
   struct GrainContact {
+    Vec2 other_reference; ///< reference centre of the other grain; (inf, inf) for a wall
+    Vec2 force;           ///< force on this grain [N/m]
+    double moment;        ///< (x^c - x_grain) x force [N]
+  };
+  /// The rest of it, read only by the Love-Weber form.
+  struct GrainContactLink {
     std::int32_t other; ///< the other grain, or -1 - w for wall w
     bool first;         ///< whether this is the lower-id end (counts the contact once)
-    Vec2 force;         ///< force on this grain [N/m]
-    double moment;      ///< (x^c - x_grain) x force [N]
   };
   void build_adjacency(const std::vector<Vec2>& centre,
                        const std::vector<micro::SnapshotContact>& contacts);
@@ -112,9 +116,11 @@ private:
   const RevSet* revs_;
   std::vector<std::int32_t> adj_offset_; ///< grain g: adjacency_[adj_offset_[g] ..[g+1])
   std::vector<GrainContact> adjacency_;
-  std::vector<std::int32_t> adj_slot_; ///< per entry: the other grain, or N for a wall
-  std::vector<double> reach_;          ///< per grain: largest reference distance to a partner [m]
-  std::vector<std::vector<std::int32_t>> stamp_; ///< per thread: grain -> REV marker
+  std::vector<GrainContactLink> links_; ///< parallel to adjacency_
+  std::vector<double> reach_;           ///< per grain: largest reference distance to a partner [m]
+  double reach_cap_ = 0;           ///< reach bound of all grains not flagged `far_reaching_` [m]
+  std::vector<char> far_reaching_; ///< per grain: reach_ > reach_cap_ (walls: always)
+  std::vector<double> reach_work_;
   std::vector<Vec2> live_centre_;
   std::vector<micro::SnapshotContact> live_contacts_;
 };

@@ -18,6 +18,13 @@ namespace cosmic::coupling {
 
 using micro::Vec2;
 
+/// The membership test of an REV around reference centre `centre` with squared radius `r2`,
+/// applied to a reference centre `x`. The one definition used to make the member lists and, by
+/// the evaluator, to classify contact partners, so that both agree to the bit.
+inline bool inside_rev(const Vec2& x, const Vec2& centre, double r2) {
+  return (x - centre).squaredNorm() < r2;
+}
+
 /// Mean equal-area diameter d = mean of 2 sqrt(A_g / pi) over the grains of a snapshot, with the
 /// polygon areas A_g computed from the snapshot's vertices [m]. 0 for an empty snapshot.
 double mean_equal_area_diameter(const micro::ContactNetworkSnapshot& s);
@@ -45,6 +52,9 @@ public:
   /// reference distance (ties by grain id).
   const std::int32_t* members_begin(int r) const { return members_.data() + member_offset_[r]; }
   const std::int32_t* members_end(int r) const { return members_.data() + member_offset_[r + 1]; }
+  /// Index (into the member list of REV r) of the first member after the rim, i.e. of the
+  /// decreasing-distance part.
+  int tail_begin(int r) const { return tail_begin_[r]; }
   /// Reference distance of each member from the basis particle, parallel to the members [m].
   const double* member_distance_begin(int r) const {
     return member_distance_.data() + member_offset_[r];
@@ -56,7 +66,7 @@ public:
 
 private:
   int grain_count_ = 0;
-  std::vector<std::int32_t> basis_, tag_;
+  std::vector<std::int32_t> basis_, tag_, tail_begin_;
   std::vector<double> radius_;
   std::vector<std::int64_t> member_offset_{0};
   std::vector<std::int32_t> members_;
