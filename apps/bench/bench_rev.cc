@@ -3,12 +3,16 @@
 //
 // The state is a snapshot of a real run (contacts of a sheared packing):
 //   COSMIC_BENCH_SNAPSHOT=/path/to/snapshot_NNNN.bin bench_rev
-// default: /tmp/runs/output/dem_biaxial/snapshots/snapshot_0008.bin (eps22 = -2 %).
+// default: output/dem_biaxial/snapshots/snapshot_0008.bin (eps22 = -2 % of the default run).
+// As in rev_study, the basis particles and memberships come from snapshot_0000.bin of the same
+// folder (the reference state) when it exists, else from the snapshot itself.
 #include <benchmark/benchmark.h>
 #include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/homogenization.h>
 #include <cosmic/micro/snapshot_io.h>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 using namespace cosmic;
@@ -16,26 +20,33 @@ using namespace cosmic;
 namespace {
 
 struct Setup {
-  micro::ContactNetworkSnapshot snapshot;
+  micro::ContactNetworkSnapshot snapshot, reference;
   coupling::RevSet revs;
 };
 
 const Setup* setup() {
   static std::unique_ptr<Setup> s = [] {
     const char* env = std::getenv("COSMIC_BENCH_SNAPSHOT");
-    const std::string path = env ? env : "/tmp/runs/output/dem_biaxial/snapshots/snapshot_0008.bin";
+    const std::filesystem::path path =
+        env ? env : "output/dem_biaxial/snapshots/snapshot_0008.bin";
     auto p = std::make_unique<Setup>();
     try {
-      p->snapshot = micro::read_snapshot(path);
-    } catch (const std::exception&) {
+      p->snapshot = micro::read_snapshot(path.string());
+      const auto ref = path.parent_path() / "snapshot_0000.bin";
+      p->reference = std::filesystem::exists(ref)
+                         ? micro::read_snapshot(ref.string(), p->snapshot.run_id)
+                         : p->snapshot;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_rev: %s\n", e.what());
       return std::unique_ptr<Setup>();
     }
-    const double d = coupling::mean_equal_area_diameter(p->snapshot);
-    const auto basis = coupling::select_basis_particles(p->snapshot.centre,
-                                                        p->snapshot.wall_position, 1500, 2 * d);
+    const auto& ref = p->reference;
+    const double d = coupling::mean_equal_area_diameter(ref);
+    const auto basis =
+        coupling::select_basis_particles(ref.centre, ref.wall_position, 1500, 2 * d);
     for (int n : {5, 19})
       for (int g : basis)
-        p->revs.add(g, 0.5 * n * d, p->snapshot.centre, n, 2.5 * d);
+        p->revs.add(g, 0.5 * n * d, ref.centre, n, 2.5 * d);
     return p;
   }();
   return s.get();
@@ -76,7 +87,7 @@ void BM_BuildRevSet(benchmark::State& state) {
   for (auto _ : state) {
     coupling::RevSet r;
     for (int k = 0; k < s->revs.size(); ++k)
-      r.add(s->revs.basis(k), s->revs.radius(k), s->snapshot.centre);
+      r.add(s->revs.basis(k), s->revs.radius(k), s->reference.centre);
     benchmark::DoNotOptimize(r.total_members());
   }
 }

@@ -28,7 +28,7 @@ struct SortKey {
 /// Per-thread scratch of one REV evaluation.
 struct Scratch {
   std::vector<BoundaryEntry> boundary, sorted;
-  std::vector<SortKey> keys;
+  std::vector<SortKey> keys, merged;
   std::vector<Vec2> member_x, member_residual; ///< for the Love-Weber residual bound
 };
 
@@ -60,6 +60,12 @@ bool external_sums(const Contact* a, const Contact* e, const Vec2& centre, doubl
   f = Vec2(fx, fy);
   mbar = m;
   return external != 0;
+}
+
+/// The evaluator's circle, shrunk by a round-off margin: a member at reference distance rho
+/// with reach s may touch the outside if rho + s >= scan_radius(radius).
+double scan_radius(double radius) {
+  return radius * (1 - 1e-12);
 }
 
 void set_nan(RevResult& r) {
@@ -119,25 +125,6 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
       reach_[c.j] = std::max(reach_[c.j], s);
     }
   }
-  // The cap: a reach that bounds all grains but the 2 % reaching farthest (and the wall-touching
-  // ones). Those are flagged; the evaluator stops its decreasing-distance scan of an REV's
-  // members where rho + cap < r_R and picks up only flagged members beyond. A few far contacts
-  // (large shear since the reference state) so do not slow down every REV.
-  reach_work_.clear();
-  for (double s : reach_)
-    if (s < inf)
-      reach_work_.push_back(s);
-  reach_cap_ = 0;
-  if (!reach_work_.empty()) {
-    const auto q =
-        reach_work_.begin() + static_cast<std::ptrdiff_t>(0.98 * (reach_work_.size() - 1));
-    std::nth_element(reach_work_.begin(), q, reach_work_.end());
-    reach_cap_ = *q;
-  }
-  far_reaching_.resize(grains);
-  for (std::size_t g = 0; g < grains; ++g)
-    far_reaching_[g] = reach_[g] > reach_cap_;
-
   adjacency_.resize(adj_offset_[grains]);
   links_.resize(adj_offset_[grains]);
   std::vector<std::int32_t> fill(adj_offset_.begin(), adj_offset_.end() - 1);
@@ -154,6 +141,66 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
       adjacency_[fill[c.j]++] = {ref[c.i], c.force, micro::cross(c.point - centre[c.j], c.force)};
     }
   }
+}
+
+void Homogenizer::build_membership_index() {
+  const RevSet& revs = *revs_;
+  const int grains = revs.grain_count(), nrev = revs.size();
+  membership_offset_.assign(grains + 1, 0);
+  for (int r = 0; r < nrev; ++r)
+    for (const std::int32_t* m = revs.members_begin(r) + revs.tail_begin(r);
+         m != revs.members_end(r); ++m)
+      ++membership_offset_[*m + 1];
+  for (int g = 0; g < grains; ++g)
+    membership_offset_[g + 1] += membership_offset_[g];
+  memberships_.resize(membership_offset_[grains]);
+  std::vector<std::int64_t> fill(membership_offset_.begin(), membership_offset_.end() - 1);
+  for (int r = 0; r < nrev; ++r) {
+    const std::int32_t* m = revs.members_begin(r);
+    const double* rho = revs.member_distance_begin(r);
+    for (int k = revs.tail_begin(r); k < revs.member_count(r); ++k)
+      memberships_[fill[m[k]]++] = {r, k, rho[k], scan_radius(revs.radius(r))};
+  }
+  for (int g = 0; g < grains; ++g)
+    std::sort(memberships_.begin() + membership_offset_[g],
+              memberships_.begin() + membership_offset_[g + 1],
+              [](const Membership& a, const Membership& b) {
+                return a.depth() != b.depth() ? a.depth() < b.depth() : a.rev < b.rev;
+              });
+  max_radius_ = 0;
+  for (int r = 0; r < nrev; ++r)
+    max_radius_ = std::max(max_radius_, revs.radius(r));
+  indexed_revs_ = nrev;
+}
+
+void Homogenizer::select_far_reaching_members() {
+  const int nrev = revs_->size(), grains = static_cast<int>(reach_.size());
+  // Grain g (reach s) in the tail of REV r at distance rho must be visited iff rho + s >=
+  // scan radius, i.e. about depth <= s: a prefix of its depth-sorted index entries, searched a
+  // little wider and decided with the evaluator's own test.
+  const double margin = 1e-9 * max_radius_;
+  far_pairs_.clear();
+  far_offset_.assign(nrev + 1, 0);
+  for (int g = 0; g < grains; ++g) {
+    const double s = reach_[g];
+    const Membership* e = memberships_.data() + membership_offset_[g + 1];
+    for (const Membership* m = memberships_.data() + membership_offset_[g];
+         m != e && m->depth() <= s + margin; ++m)
+      if (m->rho + s >= m->radius) {
+        far_pairs_.push_back({m->rev, m->k});
+        ++far_offset_[m->rev + 1];
+      }
+  }
+  for (int r = 0; r < nrev; ++r)
+    far_offset_[r + 1] += far_offset_[r];
+  far_.resize(far_pairs_.size());
+  std::vector<std::int32_t>& fill = far_fill_;
+  fill.assign(far_offset_.begin(), far_offset_.end() - 1);
+  for (const auto& p : far_pairs_)
+    far_[fill[p.first]++] = p.second;
+  // In member order, as the Love-Weber path visits them.
+  for (int r = 0; r < nrev; ++r)
+    std::sort(far_.begin() + far_offset_[r], far_.begin() + far_offset_[r + 1]);
 }
 
 void Homogenizer::evaluate(const micro::Sample& sample, std::vector<RevResult>& results,
@@ -181,6 +228,10 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
                                 " grains, the REVs were made on " +
                                 std::to_string(revs.grain_count()));
   build_adjacency(centre, contacts);
+  if (indexed_revs_ != revs.size())
+    build_membership_index();
+  if (!options.love_weber)
+    select_far_reaching_members();
   const int threads = std::max(1, options.threads);
   results.resize(revs.size());
   const int nrev = revs.size();
@@ -203,7 +254,7 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       const std::int32_t* members = revs.members_begin(r);
       const double* rho = revs.member_distance_begin(r);
       const int nm = revs.member_count(r);
-      const double radius_r = revs.radius(r) * (1 - 1e-12); // round-off margin
+      const double radius_r = scan_radius(revs.radius(r));
       // Member k: its sums over contacts with non-members; a boundary particle if it has any.
       auto visit = [&](int k) {
         const int g = members[k];
@@ -215,9 +266,12 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       };
       // Whether member k may touch a non-member (reach bound, see build_adjacency).
       auto may_touch_outside = [&](int k) { return rho[k] + reach_[members[k]] >= radius_r; };
+      int n_rim = -1; // boundary entries from the rim
       if (options.love_weber) {
         // All members, in member order (as the fast path below, so that the sums agree).
         for (int k = 0; k < nm; ++k) {
+          if (k == revs.tail_begin(r))
+            n_rim = static_cast<int>(scratch.boundary.size());
           visit(k);
           const int g = members[k];
           const Vec2 xg = centre[g];
@@ -232,23 +286,72 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
           scratch.member_residual.push_back(residual);
         }
       } else {
-        // The rim (angular order), then the decreasing-distance tail down to where no grain
-        // within the reach cap can touch the outside, then the far-reaching grains below it.
+        // The rim (angular order), then the deeper members that reach the outside, from the
+        // index (select_far_reaching_members), in member order.
         const int tail = revs.tail_begin(r);
-        int k = 0;
-        for (; k < tail; ++k)
+        for (int k = 0; k < tail; ++k)
           if (may_touch_outside(k))
             visit(k);
-        for (; k < nm && rho[k] + reach_cap_ >= radius_r; ++k)
-          if (may_touch_outside(k))
-            visit(k);
-        for (; k < nm; ++k)
-          if (far_reaching_[members[k]] && may_touch_outside(k))
-            visit(k);
+        n_rim = static_cast<int>(scratch.boundary.size());
+        for (int f = far_offset_[r]; f < far_offset_[r + 1]; ++f)
+          visit(far_[f]);
       }
+      if (n_rim < 0)
+        n_rim = static_cast<int>(scratch.boundary.size());
       out.members = revs.member_count(r);
       out.boundary_particles = static_cast<int>(scratch.boundary.size());
       auto& b = scratch.boundary;
+      // Order by angle about the mean of the boundary centres: unlike the basis particle (which
+      // may itself be a boundary particle, at angle "0" whatever the frame), this pole turns
+      // with the packing, so the polygon does not depend on the frame.
+      Vec2 pole(0, 0);
+      for (const auto& e : b)
+        pole += e.x;
+      if (!b.empty())
+        pole /= static_cast<double>(b.size());
+      for (auto& e : b)
+        e.angle = pseudo_angle(e.x - pole);
+      // Sort (angle, distance, index) keys, not the entries; ties (equal directions) are broken
+      // by distance so the order is deterministic. The rim entries [0, n_rim) arrive in
+      // reference angular order: nearly sorted up to a cyclic shift, which a rotation to the
+      // smallest key removes before an insertion sort. The deeper ones are sorted apart and
+      // merged in.
+      const int nb = static_cast<int>(b.size());
+      auto& keys = scratch.keys;
+      keys.resize(nb);
+      for (int k = 0; k < nb; ++k)
+        keys[k] = {b[k].angle, (b[k].x - pole).squaredNorm(), k};
+      auto less = [](const SortKey& p, const SortKey& q) {
+        return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
+      };
+      auto insertion_sort = [&](SortKey* first, SortKey* last) {
+        if (last - first < 2)
+          return;
+        for (SortKey* i = first + 1; i < last; ++i) {
+          const SortKey key = *i;
+          SortKey* j = i;
+          for (; j > first && less(key, *(j - 1)); --j)
+            *j = *(j - 1);
+          *j = key;
+        }
+      };
+      SortKey* const rim_end = keys.data() + n_rim;
+      if (n_rim > 1)
+        std::rotate(keys.data(), std::min_element(keys.data(), rim_end, less), rim_end);
+      insertion_sort(keys.data(), rim_end);
+      insertion_sort(rim_end, keys.data() + nb);
+      if (n_rim < nb) {
+        scratch.merged.resize(nb);
+        std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(), less);
+        keys.swap(scratch.merged);
+      }
+      auto& sorted = scratch.sorted;
+      sorted.resize(b.size());
+      for (std::size_t k = 0; k < b.size(); ++k)
+        sorted[k] = b[keys[k].index];
+      b.swap(sorted);
+      // Every sum runs in polygon order: the results do not depend on the order in which the
+      // members were visited (member lists, thread count, fast or Love-Weber path).
       for (const auto& e : b) {
         out.force_imbalance += e.f;
         out.boundary_moment_sum += e.mbar;
@@ -259,43 +362,11 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
         out.status = RevStatus::too_few_boundary_particles;
         continue;
       }
-      // Order by angle about the mean of the boundary centres: unlike the basis particle (which
-      // may itself be a boundary particle, at angle "0" whatever the frame), this pole turns
-      // with the packing, so the polygon does not depend on the frame.
-      Vec2 pole(0, 0);
-      for (const auto& e : b)
-        pole += e.x;
-      pole /= static_cast<double>(b.size());
-      for (auto& e : b)
-        e.angle = pseudo_angle(e.x - pole);
-      // Sort (angle, index) keys, not the entries; ties (equal directions) are broken by
-      // distance so the order is deterministic.
-      auto& keys = scratch.keys;
-      keys.resize(b.size());
-      for (std::size_t k = 0; k < b.size(); ++k)
-        keys[k] = {b[k].angle, (b[k].x - pole).squaredNorm(), static_cast<int>(k)};
-      // Insertion sort: the rim members are stored in reference angular order (rev_set.h),
-      // so the keys arrive nearly sorted (up to a cyclic shift of a few entries).
-      auto less = [](const SortKey& p, const SortKey& q) {
-        return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
-      };
-      for (std::size_t k = 1; k < keys.size(); ++k) {
-        const SortKey key = keys[k];
-        std::size_t j = k;
-        for (; j > 0 && less(key, keys[j - 1]); --j)
-          keys[j] = keys[j - 1];
-        keys[j] = key;
-      }
-      auto& sorted = scratch.sorted;
-      sorted.resize(b.size());
-      for (std::size_t k = 0; k < b.size(); ++k)
-        sorted[k] = b[keys[k].index];
-      b.swap(sorted);
       double a2 = 0;
       Vec2 c6(0, 0);
       for (std::size_t k = 0; k < b.size(); ++k) {
         const Vec2& p = b[k].x;
-        const Vec2& q = b[(k + 1) % b.size()].x;
+        const Vec2& q = b[k + 1 < b.size() ? k + 1 : 0].x;
         const double w = micro::cross(p, q);
         a2 += w;
         c6 += (p + q) * w;

@@ -161,8 +161,8 @@ TEST(HomogenizationAtRest, TranslationChangesNothingRotationRotatesTheStress) {
 TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
   const auto& p = test::relaxed_packing();
   const RevSet revs = revs_of(p.snapshot, p.mean_diameter, {5, 9});
-  // A thin rim: the fast path stops its tail scan early and must pick up the wall-touching
-  // members deep inside the REVs next to the walls.
+  // A thin rim: the fast path scans only the rim and must pick up the wall-touching members
+  // deep inside the REVs next to the walls from its index.
   const RevSet thin_rim = revs_of(p.snapshot, p.mean_diameter, {5, 9}, 0.5 * p.mean_diameter);
   Homogenizer h(revs), h_thin(thin_rim);
   std::vector<RevResult> one, two, live, fast, fast_thin;
@@ -186,6 +186,8 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
     EXPECT_EQ(one[k].boundary_particles, fast[k].boundary_particles) << k;
     EXPECT_EQ(one[k].boundary_particles, live[k].boundary_particles) << k;
     EXPECT_EQ(one[k].boundary_particles, fast_thin[k].boundary_particles) << k;
+    EXPECT_EQ(one[k].force_imbalance, fast_thin[k].force_imbalance) << k;
+    EXPECT_EQ(one[k].volume, fast_thin[k].volume) << k;
     EXPECT_EQ(one[k].stress, fast_thin[k].stress) << k;
     EXPECT_EQ(one[k].couple_stress, fast_thin[k].couple_stress) << k;
   }

@@ -32,6 +32,7 @@
 #include <cosmic/coupling/rev_set.h>
 #include <cosmic/micro/snapshot.h>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace cosmic::micro {
@@ -110,17 +111,33 @@ private:
     std::int32_t other; ///< the other grain, or -1 - w for wall w
     bool first;         ///< whether this is the lower-id end (counts the contact once)
   };
+  /// One membership seen from the grain: REV `rev` holds it at position `k` of its member list,
+  /// at reference distance `rho` from the basis particle; `radius` is the REV's scan radius.
+  struct Membership {
+    std::int32_t rev, k;
+    double rho, radius;
+    double depth() const { return radius - rho; }
+  };
   void build_adjacency(const std::vector<Vec2>& centre,
                        const std::vector<micro::SnapshotContact>& contacts);
+  void build_membership_index();
+  void select_far_reaching_members();
 
   const RevSet* revs_;
   std::vector<std::int32_t> adj_offset_; ///< grain g: adjacency_[adj_offset_[g] ..[g+1])
   std::vector<GrainContact> adjacency_;
   std::vector<GrainContactLink> links_; ///< parallel to adjacency_
   std::vector<double> reach_;           ///< per grain: largest reference distance to a partner [m]
-  double reach_cap_ = 0;           ///< reach bound of all grains not flagged `far_reaching_` [m]
-  std::vector<char> far_reaching_; ///< per grain: reach_ > reach_cap_ (walls: always)
-  std::vector<double> reach_work_;
+  /// Grain g: memberships_[membership_offset_[g] ..[g+1]) of the REVs that hold it beyond
+  /// their rim (rev_set.h), by increasing depth. Built once per RevSet (rebuilt if it grew).
+  std::vector<std::int64_t> membership_offset_;
+  std::vector<Membership> memberships_;
+  int indexed_revs_ = -1;
+  double max_radius_ = 0;
+  /// REV r: the positions far_[far_offset_[r] ..[r+1]) (increasing) of its members beyond the
+  /// rim that may touch the outside. Per instant.
+  std::vector<std::int32_t> far_offset_, far_, far_fill_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> far_pairs_;
   std::vector<Vec2> live_centre_;
   std::vector<micro::SnapshotContact> live_contacts_;
 };
