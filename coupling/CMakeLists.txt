@@ -10,4 +10,5 @@ add_library(cosmic_coupling
 add_library(cosmic::coupling ALIAS cosmic_coupling)
 target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cosmic_coupling PUBLIC cosmic::micro PRIVATE cosmic::warnings)
-target_compile_options(cosmic_coupling PRIVATE -O3)
+# -ffp-contract=off: the REV membership test (rev_set.h) must round the same wherever inlined.
+target_compile_options(cosmic_coupling PRIVATE -O3 -ffp-contract=off)

@@ -27,7 +27,8 @@ struct SortKey {
 
 /// Per-thread scratch of one REV evaluation.
 struct Scratch {
-  std::vector<BoundaryEntry> boundary, sorted;
+  std::vector<BoundaryEntry> boundary, sorted; ///< sized to the largest REV once
+  std::vector<int> candidate;
   std::vector<SortKey> keys, merged;
   std::vector<Vec2> member_x, member_residual; ///< for the Love-Weber residual bound
 };
@@ -35,31 +36,60 @@ struct Scratch {
 /// A monotone function of the polar angle of v in [0, 4): orders like atan2, without it.
 double pseudo_angle(const Vec2& v) {
   const double s = std::abs(v.x()) + std::abs(v.y());
-  if (s == 0.0)
-    return 0.0;
-  const double p = v.x() / s; // in [-1, 1], decreasing with the angle on the upper half
+  // p in [-1, 1], decreasing with the angle on the upper half; the zero vector gets angle 0.
+  const double p = s > 0.0 ? v.x() / s : 1.0;
   return v.y() >= 0 ? 1.0 - p : 3.0 + p;
 }
 
-/// Sums of force and moment over the contacts [a, e) of a member with grains outside the REV
-/// (reference centre `centre`, squared radius `r2`) and walls; whether there was any. Without
-/// branches on the member test: most contacts of a rim member are internal, unpredictably.
-template <class Contact>
-bool external_sums(const Contact* a, const Contact* e, const Vec2& centre, double r2, Vec2& f,
-                   double& mbar) {
-  double fx = 0, fy = 0, m = 0;
-  int external = 0;
-  for (; a != e; ++a) {
-    const int out = !inside_rev(a->other_reference, centre, r2);
-    const double w = out; // 0 or 1, no branch
-    fx += w * a->force.x();
-    fy += w * a->force.y();
-    m += w * a->moment;
-    external |= out;
+bool key_less(const SortKey& p, const SortKey& q) {
+  return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
+}
+
+/// Stable; fast on nearly sorted keys.
+void insertion_sort(SortKey* first, SortKey* last) {
+  if (last - first < 2)
+    return;
+  for (SortKey* i = first + 1; i < last; ++i) {
+    const SortKey key = *i;
+    SortKey* j = i;
+    for (; j > first && key_less(key, *(j - 1)); --j)
+      *j = *(j - 1);
+    *j = key;
+  }
+}
+
+/// Adds to f and mbar the force and moment of the contacts of one grain (its slots) with
+/// grains outside the REV (reference centre `c`, squared radius `r2`) and walls; returns how
+/// many there were. Without branches: whether a contact of a rim member is internal is
+/// unpredictable. Empty slots (NaN partner) count as inside and carry no force.
+double external_sums(const detail::GrainSlots& s, const Vec2& c, double r2, Vec2& f,
+                     double& mbar) {
+  double fx = 0, fy = 0, m = 0, n = 0;
+  for (int k = 0; k < detail::GrainSlots::size; ++k) {
+    const double w = outside_rev(s.x[k], s.y[k], c.x(), c.y(), r2) ? 1.0 : 0.0;
+    fx += w * s.fx[k];
+    fy += w * s.fy[k];
+    m += w * s.m[k];
+    n += w;
   }
   f = Vec2(fx, fy);
   mbar = m;
-  return external != 0;
+  return n;
+}
+
+/// The same over contacts [a, e) of the full adjacency (the slots' overflow), added to f, mbar.
+template <class Contact>
+double external_sums(const Contact* a, const Contact* e, const Vec2& c, double r2, Vec2& f,
+                     double& mbar) {
+  double n = 0;
+  for (; a != e; ++a) {
+    const double w = outside_rev(a->other_reference.x(), a->other_reference.y(), c.x(), c.y(),
+                                 r2) ? 1.0 : 0.0;
+    f += w * a->force;
+    mbar += w * a->moment;
+    n += w;
+  }
+  return n;
 }
 
 /// The evaluator's circle, shrunk by a round-off margin: a member at reference distance rho
@@ -141,6 +171,22 @@ void Homogenizer::build_adjacency(const std::vector<Vec2>& centre,
       adjacency_[fill[c.j]++] = {ref[c.i], c.force, micro::cross(c.point - centre[c.j], c.force)};
     }
   }
+  // The same, in fixed slots (the evaluator's hot loop); empty slots: NaN partner, no force.
+  slots_.resize(grains);
+  for (std::size_t g = 0; g < grains; ++g) {
+    GrainSlots& s = slots_[g];
+    const int begin = adj_offset_[g];
+    const int count = std::min(adj_offset_[g + 1] - begin, GrainSlots::size);
+    for (int k = 0; k < GrainSlots::size; ++k) {
+      const bool used = k < count;
+      const GrainContact* c = used ? &adjacency_[begin + k] : nullptr;
+      s.x[k] = used ? c->other_reference.x() : std::numeric_limits<double>::quiet_NaN();
+      s.y[k] = used ? c->other_reference.y() : std::numeric_limits<double>::quiet_NaN();
+      s.fx[k] = used ? c->force.x() : 0.0;
+      s.fy[k] = used ? c->force.y() : 0.0;
+      s.m[k] = used ? c->moment : 0.0;
+    }
+  }
 }
 
 void Homogenizer::build_membership_index() {
@@ -168,8 +214,11 @@ void Homogenizer::build_membership_index() {
                 return a.depth() != b.depth() ? a.depth() < b.depth() : a.rev < b.rev;
               });
   max_radius_ = 0;
-  for (int r = 0; r < nrev; ++r)
+  max_members_ = 0;
+  for (int r = 0; r < nrev; ++r) {
     max_radius_ = std::max(max_radius_, revs.radius(r));
+    max_members_ = std::max(max_members_, revs.member_count(r));
+  }
   indexed_revs_ = nrev;
 }
 
@@ -240,6 +289,9 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
 #pragma omp parallel num_threads(threads)
   {
     Scratch scratch;
+    scratch.boundary.resize(max_members_);
+    scratch.sorted.resize(max_members_);
+    scratch.candidate.resize(max_members_);
 #pragma omp for schedule(dynamic, 16)
     for (int r = 0; r < nrev; ++r) {
       RevResult& out = results[r];
@@ -247,31 +299,35 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       const Vec2 origin = centre[revs.basis(r)];
       const Vec2 ref_centre = ref[revs.basis(r)];
       const double r2 = revs.radius(r) * revs.radius(r);
-      scratch.boundary.clear();
       scratch.member_x.clear();
       scratch.member_residual.clear();
       Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
       const std::int32_t* members = revs.members_begin(r);
       const double* rho = revs.member_distance_begin(r);
       const int nm = revs.member_count(r);
+      const int tail = revs.tail_begin(r);
       const double radius_r = scan_radius(revs.radius(r));
-      // Member k: its sums over contacts with non-members; a boundary particle if it has any.
+      // Member k: its sums over contacts with non-members, appended as an entry that counts
+      // (nb grows) only if there is any, i.e. for a boundary particle. No branches.
+      BoundaryEntry* const entry = scratch.boundary.data();
+      int nb = 0;
       auto visit = [&](int k) {
         const int g = members[k];
-        Vec2 f(0, 0);
-        double mbar = 0;
-        if (external_sums(adjacency_.data() + adj_offset_[g],
-                          adjacency_.data() + adj_offset_[g + 1], ref_centre, r2, f, mbar))
-          scratch.boundary.push_back({centre[g] - origin, f, mbar, 0.0});
+        BoundaryEntry& e = entry[nb];
+        double external = external_sums(slots_[g], ref_centre, r2, e.f, e.mbar);
+        if (adj_offset_[g + 1] - adj_offset_[g] > GrainSlots::size) // rare: > 8 contacts
+          external += external_sums(adjacency_.data() + adj_offset_[g] + GrainSlots::size,
+                                    adjacency_.data() + adj_offset_[g + 1], ref_centre, r2, e.f,
+                                    e.mbar);
+        e.x = centre[g] - origin;
+        nb += external > 0;
       };
-      // Whether member k may touch a non-member (reach bound, see build_adjacency).
-      auto may_touch_outside = [&](int k) { return rho[k] + reach_[members[k]] >= radius_r; };
-      int n_rim = -1; // boundary entries from the rim
+      int n_rim = 0; // boundary entries from the rim: [0, n_rim)
       if (options.love_weber) {
         // All members, in member order (as the fast path below, so that the sums agree).
         for (int k = 0; k < nm; ++k) {
-          if (k == revs.tail_begin(r))
-            n_rim = static_cast<int>(scratch.boundary.size());
+          if (k == tail)
+            n_rim = nb;
           visit(k);
           const int g = members[k];
           const Vec2 xg = centre[g];
@@ -285,88 +341,80 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
           scratch.member_x.push_back(xg - origin);
           scratch.member_residual.push_back(residual);
         }
+        if (tail >= nm)
+          n_rim = nb;
       } else {
-        // The rim (angular order), then the deeper members that reach the outside, from the
-        // index (select_far_reaching_members), in member order.
-        const int tail = revs.tail_begin(r);
-        for (int k = 0; k < tail; ++k)
-          if (may_touch_outside(k))
-            visit(k);
-        n_rim = static_cast<int>(scratch.boundary.size());
+        // The rim (angular order): first the members that may touch a non-member (reach bound,
+        // see build_adjacency), gathered without branches; then the deeper members that do,
+        // from the index (select_far_reaching_members), in member order.
+        int* const candidate = scratch.candidate.data();
+        int nc = 0;
+        for (int k = 0; k < tail; ++k) {
+          candidate[nc] = k;
+          nc += rho[k] + reach_[members[k]] >= radius_r;
+        }
+        for (int c = 0; c < nc; ++c)
+          visit(candidate[c]);
+        n_rim = nb;
         for (int f = far_offset_[r]; f < far_offset_[r + 1]; ++f)
           visit(far_[f]);
       }
-      if (n_rim < 0)
-        n_rim = static_cast<int>(scratch.boundary.size());
-      out.members = revs.member_count(r);
-      out.boundary_particles = static_cast<int>(scratch.boundary.size());
-      auto& b = scratch.boundary;
+      out.members = nm;
+      out.boundary_particles = nb;
+      if (nb == 0) {
+        set_nan(out);
+        out.status = RevStatus::too_few_boundary_particles;
+        continue;
+      }
       // Order by angle about the mean of the boundary centres: unlike the basis particle (which
       // may itself be a boundary particle, at angle "0" whatever the frame), this pole turns
       // with the packing, so the polygon does not depend on the frame.
       Vec2 pole(0, 0);
-      for (const auto& e : b)
-        pole += e.x;
-      if (!b.empty())
-        pole /= static_cast<double>(b.size());
-      for (auto& e : b)
-        e.angle = pseudo_angle(e.x - pole);
+      for (int k = 0; k < nb; ++k)
+        pole += entry[k].x;
+      pole /= static_cast<double>(nb);
       // Sort (angle, distance, index) keys, not the entries; ties (equal directions) are broken
       // by distance so the order is deterministic. The rim entries [0, n_rim) arrive in
       // reference angular order: nearly sorted up to a cyclic shift, which a rotation to the
       // smallest key removes before an insertion sort. The deeper ones are sorted apart and
       // merged in.
-      const int nb = static_cast<int>(b.size());
       auto& keys = scratch.keys;
       keys.resize(nb);
-      for (int k = 0; k < nb; ++k)
-        keys[k] = {b[k].angle, (b[k].x - pole).squaredNorm(), k};
-      auto less = [](const SortKey& p, const SortKey& q) {
-        return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
-      };
-      auto insertion_sort = [&](SortKey* first, SortKey* last) {
-        if (last - first < 2)
-          return;
-        for (SortKey* i = first + 1; i < last; ++i) {
-          const SortKey key = *i;
-          SortKey* j = i;
-          for (; j > first && less(key, *(j - 1)); --j)
-            *j = *(j - 1);
-          *j = key;
-        }
-      };
+      for (int k = 0; k < nb; ++k) {
+        const Vec2 v = entry[k].x - pole;
+        keys[k] = {pseudo_angle(v), v.squaredNorm(), k};
+      }
       SortKey* const rim_end = keys.data() + n_rim;
       if (n_rim > 1)
-        std::rotate(keys.data(), std::min_element(keys.data(), rim_end, less), rim_end);
+        std::rotate(keys.data(), std::min_element(keys.data(), rim_end, key_less), rim_end);
       insertion_sort(keys.data(), rim_end);
       insertion_sort(rim_end, keys.data() + nb);
       if (n_rim < nb) {
         scratch.merged.resize(nb);
-        std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(), less);
+        std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(),
+                   key_less);
         keys.swap(scratch.merged);
       }
-      auto& sorted = scratch.sorted;
-      sorted.resize(b.size());
-      for (std::size_t k = 0; k < b.size(); ++k)
-        sorted[k] = b[keys[k].index];
-      b.swap(sorted);
+      BoundaryEntry* const b = scratch.sorted.data();
+      for (int k = 0; k < nb; ++k)
+        b[k] = entry[keys[k].index];
       // Every sum runs in polygon order: the results do not depend on the order in which the
       // members were visited (member lists, thread count, fast or Love-Weber path).
-      for (const auto& e : b) {
-        out.force_imbalance += e.f;
-        out.boundary_moment_sum += e.mbar;
-        out.boundary_force_sum += e.f.norm();
+      for (int k = 0; k < nb; ++k) {
+        out.force_imbalance += b[k].f;
+        out.boundary_moment_sum += b[k].mbar;
+        out.boundary_force_sum += b[k].f.norm();
       }
-      if (b.size() < 3) {
+      if (nb < 3) {
         set_nan(out);
         out.status = RevStatus::too_few_boundary_particles;
         continue;
       }
       double a2 = 0;
       Vec2 c6(0, 0);
-      for (std::size_t k = 0; k < b.size(); ++k) {
+      for (int k = 0; k < nb; ++k) {
         const Vec2& p = b[k].x;
-        const Vec2& q = b[k + 1 < b.size() ? k + 1 : 0].x;
+        const Vec2& q = b[k + 1 < nb ? k + 1 : 0].x;
         const double w = micro::cross(p, q);
         a2 += w;
         c6 += (p + q) * w;
@@ -384,7 +432,8 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       Eigen::Matrix2d T = Eigen::Matrix2d::Zero();
       Vec2 mc(0, 0), sm(0, 0);
       double mimb = 0;
-      for (const auto& e : b) {
+      for (int k = 0; k < nb; ++k) {
+        const BoundaryEntry& e = b[k];
         const Vec2 x = e.x - xc;
         T += e.f * x.transpose();
         mc += e.mbar * x;

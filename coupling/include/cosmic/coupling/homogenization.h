@@ -78,6 +78,16 @@ struct HomogenizationOptions {
   int threads = 1;         ///< OpenMP threads; results do not depend on it
 };
 
+namespace detail {
+/// The contacts of one grain in fixed slots, for branch-free boundary sums: per slot the
+/// partner's reference centre (NaN: empty slot; +inf: a wall), the force on the grain [N/m] and
+/// its moment about the grain's centre [N]. A grain rarely has more than 7 contacts.
+struct alignas(64) GrainSlots {
+  static constexpr int size = 8;
+  double x[size], y[size], fx[size], fy[size], m[size];
+};
+} // namespace detail
+
 /// Evaluates all REVs of a RevSet at one instant. Holds work arrays, so that repeated
 /// evaluations allocate nothing once warmed up. Each REV is computed by one thread from its
 /// members' contacts, so the results are bit-identical for any thread count.
@@ -127,6 +137,8 @@ private:
   std::vector<std::int32_t> adj_offset_; ///< grain g: adjacency_[adj_offset_[g] ..[g+1])
   std::vector<GrainContact> adjacency_;
   std::vector<GrainContactLink> links_; ///< parallel to adjacency_
+  using GrainSlots = detail::GrainSlots;
+  std::vector<GrainSlots> slots_; ///< per grain: its first GrainSlots::size contacts
   std::vector<double> reach_;           ///< per grain: largest reference distance to a partner [m]
   /// Grain g: memberships_[membership_offset_[g] ..[g+1]) of the REVs that hold it beyond
   /// their rim (rev_set.h), by increasing depth. Built once per RevSet (rebuilt if it grew).
@@ -134,6 +146,7 @@ private:
   std::vector<Membership> memberships_;
   int indexed_revs_ = -1;
   double max_radius_ = 0;
+  int max_members_ = 0;
   /// REV r: the positions far_[far_offset_[r] ..[r+1]) (increasing) of its members beyond the
   /// rim that may touch the outside. Per instant.
   std::vector<std::int32_t> far_offset_, far_, far_fill_;

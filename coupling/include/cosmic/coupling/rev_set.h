@@ -21,8 +21,19 @@ using micro::Vec2;
 /// The membership test of an REV around reference centre `centre` with squared radius `r2`,
 /// applied to a reference centre `x`. The one definition used to make the member lists and, by
 /// the evaluator, to classify contact partners, so that both agree to the bit.
+/// The coupling library is compiled with -ffp-contract=off, so that the expression rounds the
+/// same wherever it is inlined.
+inline bool inside_rev(double x, double y, double cx, double cy, double r2) {
+  const double dx = x - cx, dy = y - cy;
+  return dx * dx + dy * dy < r2;
+}
 inline bool inside_rev(const Vec2& x, const Vec2& centre, double r2) {
-  return (x - centre).squaredNorm() < r2;
+  return inside_rev(x.x(), x.y(), centre.x(), centre.y(), r2);
+}
+/// The complement of inside_rev for every number, and false for a NaN coordinate.
+inline bool outside_rev(double x, double y, double cx, double cy, double r2) {
+  const double dx = x - cx, dy = y - cy;
+  return dx * dx + dy * dy >= r2;
 }
 
 /// Mean equal-area diameter d = mean of 2 sqrt(A_g / pi) over the grains of a snapshot, with the
