@@ -2,6 +2,9 @@
 #include <cmath>
 #include <cosmic/coupling/homogenization.h>
 #include <cosmic/micro/sample.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -64,17 +67,39 @@ void insertion_sort(SortKey* first, SortKey* last) {
 /// unpredictable. Empty slots (NaN partner) count as inside and carry no force.
 double external_sums(const detail::GrainSlots& s, const Vec2& c, double r2, Vec2& f,
                      double& mbar) {
-  double fx = 0, fy = 0, m = 0, n = 0;
-  for (int k = 0; k < detail::GrainSlots::size; ++k) {
+  constexpr int n_slots = detail::GrainSlots::size;
+#ifdef __SSE2__
+  // Two slots per step; the lanes hold the even and the odd slots' partial sums. The test
+  // rounds as outside_rev does (sub, mul, mul, add; no fused operations) and is false for NaN.
+  const __m128d cx = _mm_set1_pd(c.x()), cy = _mm_set1_pd(c.y()), rr = _mm_set1_pd(r2);
+  const __m128d one = _mm_set1_pd(1.0);
+  __m128d fx = _mm_setzero_pd(), fy = fx, m = fx, n = fx;
+  for (int k = 0; k < n_slots; k += 2) {
+    const __m128d dx = _mm_sub_pd(_mm_load_pd(s.x + k), cx);
+    const __m128d dy = _mm_sub_pd(_mm_load_pd(s.y + k), cy);
+    const __m128d out = _mm_cmpge_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)), rr);
+    fx = _mm_add_pd(fx, _mm_and_pd(out, _mm_load_pd(s.fx + k)));
+    fy = _mm_add_pd(fy, _mm_and_pd(out, _mm_load_pd(s.fy + k)));
+    m = _mm_add_pd(m, _mm_and_pd(out, _mm_load_pd(s.m + k)));
+    n = _mm_add_pd(n, _mm_and_pd(out, one));
+  }
+  auto lanes = [](__m128d v) { return _mm_cvtsd_f64(v) + _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); };
+  f = Vec2(lanes(fx), lanes(fy));
+  mbar = lanes(m);
+  return lanes(n);
+#else
+  double fx[2] = {0, 0}, fy[2] = {0, 0}, m[2] = {0, 0}, n = 0;
+  for (int k = 0; k < n_slots; ++k) {
     const double w = outside_rev(s.x[k], s.y[k], c.x(), c.y(), r2) ? 1.0 : 0.0;
-    fx += w * s.fx[k];
-    fy += w * s.fy[k];
-    m += w * s.m[k];
+    fx[k % 2] += w * s.fx[k];
+    fy[k % 2] += w * s.fy[k];
+    m[k % 2] += w * s.m[k];
     n += w;
   }
-  f = Vec2(fx, fy);
-  mbar = m;
+  f = Vec2(fx[0] + fx[1], fy[0] + fy[1]);
+  mbar = m[0] + m[1];
   return n;
+#endif
 }
 
 /// The same over contacts [a, e) of the full adjacency (the slots' overflow), added to f, mbar.
