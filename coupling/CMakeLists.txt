@@ -3,6 +3,7 @@
 add_library(cosmic_coupling
   src/rev_set.cc
   src/homogenization.cc
+  src/homogenizer_index.cc
   src/basis_particles.cc
   src/rev_output.cc
   src/rev_study.cc

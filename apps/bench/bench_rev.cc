@@ -27,8 +27,7 @@ struct Setup {
 const Setup* setup() {
   static std::unique_ptr<Setup> s = [] {
     const char* env = std::getenv("COSMIC_BENCH_SNAPSHOT");
-    const std::filesystem::path path =
-        env ? env : "output/dem_biaxial/snapshots/snapshot_0008.bin";
+    const std::filesystem::path path = env ? env : "output/dem_biaxial/snapshots/snapshot_0008.bin";
     auto p = std::make_unique<Setup>();
     try {
       p->snapshot = micro::read_snapshot(path.string());
@@ -42,8 +41,7 @@ const Setup* setup() {
     }
     const auto& ref = p->reference;
     const double d = coupling::mean_equal_area_diameter(ref);
-    const auto basis =
-        coupling::select_basis_particles(ref.centre, ref.wall_position, 1500, 2 * d);
+    const auto basis = coupling::select_basis_particles(ref.centre, ref.wall_position, 1500, 2 * d);
     for (int n : {5, 19})
       for (int g : basis)
         p->revs.add(g, 0.5 * n * d, ref.centre, n, 2.5 * d);

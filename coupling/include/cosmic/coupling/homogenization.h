@@ -128,6 +128,9 @@ private:
     double rho, radius;
     double depth() const { return radius - rho; }
   };
+  /// The evaluator's circle, shrunk by a round-off margin: a member at reference distance rho
+  /// with reach s may touch the outside if rho + s >= scan_radius(radius).
+  static double scan_radius(double radius) { return radius * (1 - 1e-12); }
   void build_adjacency(const std::vector<Vec2>& centre,
                        const std::vector<micro::SnapshotContact>& contacts);
   void build_membership_index();
@@ -139,7 +142,7 @@ private:
   std::vector<GrainContactLink> links_; ///< parallel to adjacency_
   using GrainSlots = detail::GrainSlots;
   std::vector<GrainSlots> slots_; ///< per grain: its first GrainSlots::size contacts
-  std::vector<double> reach_;           ///< per grain: largest reference distance to a partner [m]
+  std::vector<double> reach_;     ///< per grain: largest reference distance to a partner [m]
   /// Grain g: memberships_[membership_offset_[g] ..[g+1]) of the REVs that hold it beyond
   /// their rim (rev_set.h), by increasing depth. Built once per RevSet (rebuilt if it grew).
   std::vector<std::int64_t> membership_offset_;
