@@ -76,6 +76,22 @@ BENCHMARK(BM_AllRevsOneInstant)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// A fresh Homogenizer: the first evaluation also builds the per-RevSet membership index.
+void BM_FirstEvaluation(benchmark::State& state) {
+  const Setup* s = setup();
+  if (!s) {
+    state.SkipWithError("no snapshot: set COSMIC_BENCH_SNAPSHOT");
+    return;
+  }
+  std::vector<coupling::RevResult> out;
+  for (auto _ : state) {
+    coupling::Homogenizer h(s->revs);
+    h.evaluate(s->snapshot, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_FirstEvaluation)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 void BM_BuildRevSet(benchmark::State& state) {
   const Setup* s = setup();
   if (!s) {
@@ -85,7 +101,8 @@ void BM_BuildRevSet(benchmark::State& state) {
   for (auto _ : state) {
     coupling::RevSet r;
     for (int k = 0; k < s->revs.size(); ++k)
-      r.add(s->revs.basis(k), s->revs.radius(k), s->reference.centre);
+      r.add(s->revs.basis(k), s->revs.radius(k), s->reference.centre, s->revs.size_tag(k),
+            2.5 * 2 * s->revs.radius(k) / s->revs.size_tag(k)); // rim 2.5 d, as above
     benchmark::DoNotOptimize(r.total_members());
   }
 }

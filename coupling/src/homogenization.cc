@@ -180,6 +180,8 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
     scratch.boundary.resize(max_members_);
     scratch.sorted.resize(max_members_);
     scratch.candidate.resize(max_members_);
+    scratch.keys.resize(max_members_);
+    scratch.merged.resize(max_members_);
 #pragma omp for schedule(dynamic, 16)
     for (int r = 0; r < nrev; ++r) {
       RevResult& out = results[r];
@@ -266,8 +268,7 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       // reference angular order: nearly sorted up to a cyclic shift, which a rotation to the
       // smallest key removes before an insertion sort. The deeper ones are sorted apart and
       // merged in.
-      auto& keys = scratch.keys;
-      keys.resize(nb);
+      auto& keys = scratch.keys; // sized to the largest REV, like merged
       for (int k = 0; k < nb; ++k) {
         const Vec2 v = entry[k].x - pole;
         keys[k] = {pseudo_angle(v), v.squaredNorm(), k};
@@ -278,7 +279,6 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
       insertion_sort(keys.data(), rim_end);
       insertion_sort(rim_end, keys.data() + nb);
       if (n_rim < nb) {
-        scratch.merged.resize(nb);
         std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(),
                    key_less);
         keys.swap(scratch.merged);
