@@ -17,6 +17,10 @@ and the biaxial run's response.csv. Writes into FIGDIR (default <rev_study folde
   fig12_band_vs_rest.png      population view: mean |<M>| and |<T>12 - <T>21| over the REVs
       whose basis particle lies in the band (top 10 % of the rotation measure of
       band_measure.csv) and over the rest (bottom 50 %), for each size; printed as a table.
+  fig13_size_floor.png        with three or more sizes: mean |<M>| against the mean number of
+      boundary particles N_b, log-log, at the reference state (snapshot 0) and for the band
+      and the rest at the last snapshot, with the 1/sqrt(N_b) line of uncorrelated
+      boundary couples through the reference-state points; printed as a table.
 Compression is negative; strains are shown as -eps22 in %.
 """
 
@@ -72,6 +76,46 @@ def stress_drops(eps, t22, fraction=0.15, second_fraction=0.08):
 def series(rev, index):
     sel = num(rev["index"]) == index
     return -100 * num(rev["eps22"])[sel], num(rev["M_norm"])[sel], num(rev["asymmetry"])[sel]
+
+
+def size_floor(revs, sizes, in_band, rest, seps, out):
+    """Fig. 13: the finite-REV floor of |<M>| (see docs/homogenization.md)."""
+    last = max(seps)
+    rows = []
+    for n in sizes:
+        rev = revs[n]
+        snap = num(rev["snapshot"]).astype(int)
+        idx = num(rev["index"]).astype(int)
+        ok = num(rev["status"]) == 0
+        m = num(rev["M_norm"])
+        first = (snap == 0) & ok
+        end = (snap == last) & ok
+        nb = np.mean(num(rev["boundary"])[first])
+        rows.append((n, nb, np.mean(m[first]), np.mean(m[end & in_band[idx]]),
+                     np.mean(m[end & rest[idx]])))
+    rows = np.array(rows)
+    print(f"finite-REV floor: mean |<M>| [N/m] at snapshot 0 and, band / rest, at "
+          f"-eps22 = {seps[last]:.2f} %")
+    for r in rows:
+        print(f"  REV_{int(r[0])}: N_b {r[1]:6.1f}  reference {r[2]:6.2f}  "
+              f"(x sqrt(N_b) = {r[2] * np.sqrt(r[1]):5.1f})  band {r[3]:6.2f}  rest {r[4]:6.2f}")
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    ax.loglog(rows[:, 1], rows[:, 2], "ko-", label="snapshot 0 (reference), all")
+    ax.loglog(rows[:, 1], rows[:, 3], "C3s-", label=f"band, -eps22 = {seps[last]:.1f} %")
+    ax.loglog(rows[:, 1], rows[:, 4], "C0^-", label=f"rest, -eps22 = {seps[last]:.1f} %")
+    c = np.exp(np.mean(np.log(rows[:, 2] * np.sqrt(rows[:, 1]))))
+    nb = np.geomspace(rows[:, 1].min(), rows[:, 1].max(), 20)
+    ax.loglog(nb, c / np.sqrt(nb), "k:", label=f"{c:.1f} N/m / sqrt(N_b)")
+    for r in rows:
+        ax.annotate(f"REV_{int(r[0])}", (r[1], r[2]), textcoords="offset points",
+                    xytext=(4, -10), fontsize=7)
+    ax.set_xlabel("mean number of boundary particles N_b [-]")
+    ax.set_ylabel("mean |<M>| [N/m]")
+    ax.set_title("couple stress of finite REVs")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "fig13_size_floor.png"), dpi=130)
+    plt.close(fig)
 
 
 def main(argv):
@@ -248,6 +292,8 @@ def main(argv):
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig12_band_vs_rest.png"), dpi=130)
     plt.close(fig)
+    if len(sizes) >= 3:
+        size_floor(revs, sizes, in_band, rest, seps, out)
     print("figures in", out)
     for n in sizes:
         for idx, lab in ((inside, "inside"), (outside, "outside")):

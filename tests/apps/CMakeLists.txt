@@ -46,3 +46,13 @@ file(WRITE ${work}/sigint.prm "subsection Specimen\n set Number of grains = 150\
 add_test(NAME app.dem_biaxial.sigint_checkpoint_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigint_checkpoint.sh $<TARGET_FILE:dem_biaxial>
                  ${work}/sigint.prm ${work}/out_sigint)
+
+# The REV study on the tiny run (three sizes, so that every figure of rev_figures.py is drawn:
+# tests/scripts).
+set_tests_properties(app.dem_biaxial.tiny_run PROPERTIES FIXTURES_SETUP dem_tiny_run)
+file(WRITE ${work}/tiny_rev.prm "subsection REV\n set Sizes = 3, 5, 7\n set Number of basis particles = 12\n set Wall margin = 1\nend\nsubsection Output\n set ParaView = false\nend\n")
+add_test(NAME app.rev_study.tiny_run
+         COMMAND $<TARGET_FILE:rev_study> ${work}/tiny_rev.prm --input ${work}/out_tiny
+                 --output ${work}/out_tiny_rev --overwrite)
+set_tests_properties(app.rev_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run
+                     FIXTURES_SETUP rev_tiny_run PASS_REGULAR_EXPRESSION "REV_7 mean_members")
