@@ -35,60 +35,75 @@ int clip(const ClipVertex* in, const double* s, int n, int line_label, ClipVerte
   return k;
 }
 
+/// The same for the first cut, straight from the polygon's vertices (vertex i starts edge i).
+int clip_polygon(const Vec2* v, const double* s, int n, int line_label, ClipVertex* out) {
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1 == n) ? 0 : i + 1;
+    const bool in_i = s[i] <= 0.0, in_j = s[j] <= 0.0;
+    if (in_i)
+      out[k++] = {v[i], i, false};
+    if (in_i != in_j) {
+      const double t = s[i] / (s[i] - s[j]);
+      out[k++] = {v[i] + t * (v[j] - v[i]), in_i ? line_label : i, true};
+    }
+  }
+  return k;
+}
+
 /// Clips p by the edge lines of q that cut it. Returns the vertex count of p ∩ q (0 if empty).
 /// `result` points to one of the two buffers afterwards.
+///
+/// p ∩ q is p clipped by every edge line of q, in any order; a line that leaves the current
+/// polygon whole changes nothing and is skipped. p's bounding circle settles most lines with
+/// one dot product: entirely inside the edge's half-plane (never clips) or entirely outside
+/// (separated). The others are taken deepest first, by the distance of p's centre beyond the
+/// line: the first cut leaves the overlap sliver, against which the rest are cheap to test.
 int clip_polygons(const ConvexShape& p, const ConvexShape& q, ClipVertex* buf_a, ClipVertex* buf_b,
                   ClipVertex*& result) {
   double s[max_clip_vertices];
-  int cutting[max_polygon_vertices], outside[max_polygon_vertices];
-  int n_cutting = 0;
-  // Separating-axis pass over q's edges. p's bounding circle settles most edges with one dot
-  // product: entirely inside the edge's half-plane (skip it) or entirely outside (separated).
-  // The rest are tested vertex by vertex; the lines that cut p are kept for clipping.
+  int line[max_polygon_vertices];
+  double depth[max_polygon_vertices];
+  int n_lines = 0;
   for (int k = 0; k < q.n; ++k) {
-    const Vec2& a = q.v[k];
-    const Vec2& nk = q.normal[k];
-    const double dc = (p.centre - a).dot(nk);
+    const double dc = (p.centre - q.v[k]).dot(q.normal[k]);
     if (dc <= -p.radius)
       continue;
     if (dc > p.radius)
       return 0;
-    int out = 0;
-    for (int i = 0; i < p.n; ++i)
-      out += (p.v[i] - a).dot(nk) > 0.0;
-    if (out == p.n)
-      return 0; // p entirely outside this edge: separated
-    if (out > 0) {
-      // Keep the lines sorted by how much of p they cut away: clipping by the deepest cut
-      // first leaves a small polygon (the overlap sliver) for the others.
-      int c = n_cutting++;
-      while (c > 0 && outside[c - 1] < out) {
-        cutting[c] = cutting[c - 1];
-        outside[c] = outside[c - 1];
-        --c;
-      }
-      cutting[c] = k;
-      outside[c] = out;
+    int c = n_lines++;
+    for (; c > 0 && depth[c - 1] < dc; --c) {
+      line[c] = line[c - 1];
+      depth[c] = depth[c - 1];
     }
+    line[c] = k;
+    depth[c] = dc;
   }
-  for (int i = 0; i < p.n; ++i)
-    buf_a[i] = {p.v[i], i, false};
+  // Until the first cut the polygon is p itself, read in place.
   int n = p.n;
-  ClipVertex* cur = buf_a;
-  ClipVertex* nxt = buf_b;
-  for (int c = 0; c < n_cutting && n > 0; ++c) {
-    const int k = cutting[c];
+  ClipVertex* cur = nullptr;
+  ClipVertex* nxt = buf_a;
+  for (int c = 0; c < n_lines; ++c) {
+    const int k = line[c];
     const Vec2& a = q.v[k];
     const Vec2& nk = q.normal[k];
-    bool any_out = false;
+    int out = 0;
     for (int i = 0; i < n; ++i) {
-      s[i] = (cur[i].x - a).dot(nk);
-      any_out |= s[i] > 0.0;
+      s[i] = ((cur ? cur[i].x : p.v[i]) - a).dot(nk);
+      out += s[i] > 0.0;
     }
-    if (!any_out)
-      continue; // an earlier cut already removed what this line would
-    n = clip(cur, s, n, -(k + 1), nxt);
-    std::swap(cur, nxt);
+    if (out == n)
+      return 0; // the polygon lies beyond this edge line: separated
+    if (out == 0)
+      continue; // nothing beyond this line (any more)
+    n = cur ? clip(cur, s, n, -(k + 1), nxt) : clip_polygon(p.v, s, n, -(k + 1), nxt);
+    cur = nxt;
+    nxt = cur == buf_a ? buf_b : buf_a;
+  }
+  if (!cur) { // no line cuts p: p lies inside q
+    for (int i = 0; i < p.n; ++i)
+      buf_a[i] = {p.v[i], i, false};
+    cur = buf_a;
   }
   result = cur;
   return n;

@@ -220,6 +220,22 @@ void Sample::evaluate_forces() {
 
 void Sample::check_state() const {
   const int n = size();
+  // One branch-free pass per step; the loops below name the culprit only if it finds one.
+  bool suspect = false;
+  for (int g = 0; g < n; ++g)
+    suspect |= !std::isfinite(force_[g].x() + force_[g].y() + torque_[g] + centre_[g].x() +
+                              centre_[g].y());
+  if (params_.walls) {
+    // (centre - point(w)) . inward_normal(w) < -r, written out per wall with the same rounding.
+    const double xl = walls_.point(Walls::left).x(), xr = walls_.point(Walls::right).x();
+    const double yb = walls_.point(Walls::bottom).y(), yt = walls_.point(Walls::top).y();
+    for (int g = 0; g < n; ++g) {
+      const double x = centre_[g].x(), y = centre_[g].y(), r = bounding_radius_[g];
+      suspect |= (x - xl < -r) | (-(x - xr) < -r) | (y - yb < -r) | (-(y - yt) < -r);
+    }
+  }
+  if (!suspect && !(max_overlap_ratio_ > params_.max_overlap_ratio))
+    return;
   for (int g = 0; g < n; ++g) {
     if (!std::isfinite(force_[g].x()) || !std::isfinite(force_[g].y()) ||
         !std::isfinite(torque_[g]) || !std::isfinite(centre_[g].x()) ||
