@@ -134,13 +134,33 @@ void area_centroid(const ClipVertex* v, int n, double& area, Vec2& c) {
   c = a2 > 0.0 ? Vec2(o + s / (3.0 * a2)) : o;
 }
 
-/// Chord from the crossing points, normal perpendicular to it, oriented along `reference`.
-void chord_and_normal(const ClipVertex* v, int n, const Vec2& reference, Overlap& out) {
-  int idx[max_clip_vertices];
-  int nc = 0;
-  for (int i = 0; i < n; ++i)
-    if (v[i].crossing)
-      idx[nc++] = i;
+/// Area and centroid as area_centroid, and the indices of the crossing vertices (idx, nc), in
+/// one pass.
+void area_centroid_crossings(const ClipVertex* v, int n, double& area, Vec2& c, int* idx, int& nc) {
+  const Vec2 o = v[0].x;
+  double a2 = 0.0;
+  Vec2 s(0, 0);
+  nc = 0;
+  idx[nc] = 0;
+  nc += v[0].crossing;
+  for (int i = 1; i < n; ++i) {
+    idx[nc] = i;
+    nc += v[i].crossing;
+    if (i + 1 < n) {
+      const Vec2 a = v[i].x - o, b = v[i + 1].x - o;
+      const double w = cross(a, b);
+      a2 += w;
+      s += w * (a + b);
+    }
+  }
+  area = 0.5 * a2;
+  c = a2 > 0.0 ? Vec2(o + s / (3.0 * a2)) : o;
+}
+
+/// Chord from the crossing points v[idx[0..nc)], normal perpendicular to it, oriented along
+/// `reference`.
+void chord_and_normal(const ClipVertex* v, const int* idx, int nc, const Vec2& reference,
+                      Overlap& out) {
   out.crossings = nc;
   if (nc < 2) {
     // One polygon inside the other (or touching at a vertex): no chord, use the reference.
@@ -197,10 +217,11 @@ bool convex_overlap(const ConvexShape& p, const ConvexShape& q, const Vec2& refe
   const int n = clip_polygons(p, q, buf_a, buf_b, v);
   if (n < 3)
     return false;
-  area_centroid(v, n, out.area, out.centroid);
+  int idx[max_clip_vertices], nc;
+  area_centroid_crossings(v, n, out.area, out.centroid, idx, nc);
   if (!(out.area > 0.0))
     return false;
-  chord_and_normal(v, n, reference_direction, out);
+  chord_and_normal(v, idx, nc, reference_direction, out);
   return true;
 }
 
@@ -248,11 +269,12 @@ bool halfplane_overlap(PolygonView p, const Vec2& point, const Vec2& inward_norm
   const int n = clip(in, s, p.n, -1, res);
   if (n < 3)
     return false;
-  area_centroid(res, n, out.area, out.centroid);
+  int idx[max_clip_vertices], nc;
+  area_centroid_crossings(res, n, out.area, out.centroid, idx, nc);
   if (!(out.area > 0.0))
     return false;
   const Vec2 wall_out = -inward_normal;
-  chord_and_normal(res, n, wall_out, out);
+  chord_and_normal(res, idx, nc, wall_out, out);
   // The chord lies on the wall line, so its normal is the wall normal up to round-off; use the
   // exact one.
   out.normal = wall_out.normalized();
