@@ -119,23 +119,8 @@ ConvexShape shape_of(PolygonView p, Vec2* normal) {
   return {p.v, normal, p.n, c, circumradius(p, c) * (1.0 + 1e-12)};
 }
 
-/// Area and centroid of the clipped polygon, about its first vertex for precision.
-void area_centroid(const ClipVertex* v, int n, double& area, Vec2& c) {
-  const Vec2 o = v[0].x;
-  double a2 = 0.0;
-  Vec2 s(0, 0);
-  for (int i = 1; i + 1 < n; ++i) {
-    const Vec2 a = v[i].x - o, b = v[i + 1].x - o;
-    const double w = cross(a, b);
-    a2 += w;
-    s += w * (a + b);
-  }
-  area = 0.5 * a2;
-  c = a2 > 0.0 ? Vec2(o + s / (3.0 * a2)) : o;
-}
-
-/// Area and centroid as area_centroid, and the indices of the crossing vertices (idx, nc), in
-/// one pass.
+/// Area and centroid of the clipped polygon (about its first vertex, for precision) and the
+/// indices of its crossing vertices (idx, nc), in one pass.
 void area_centroid_crossings(const ClipVertex* v, int n, double& area, Vec2& c, int* idx, int& nc) {
   const Vec2 o = v[0].x;
   double a2 = 0.0;
@@ -236,7 +221,8 @@ int convex_overlap_polygon(PolygonView p, PolygonView q, Vec2* out_vertices) {
   // or an edge used to come out as a degenerate polygon of repeated points).
   double area;
   Vec2 c;
-  area_centroid(v, n, area, c);
+  int idx[max_clip_vertices], nc;
+  area_centroid_crossings(v, n, area, c, idx, nc);
   if (!(area > 0.0))
     return 0;
   // A vertex of one polygon lying on the other's boundary is emitted twice by the clip (up to
