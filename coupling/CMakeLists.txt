@@ -3,6 +3,8 @@
 add_library(cosmic_coupling
   src/rev_set.cc
   src/homogenization.cc
+  src/boundary_average.cc
+  src/rev_material_point.cc
   src/homogenizer_index.cc
   src/basis_particles.cc
   src/rev_output.cc

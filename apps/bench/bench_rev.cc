@@ -7,8 +7,11 @@
 // As in rev_study, the basis particles and memberships come from snapshot_0000.bin of the same
 // folder (the reference state) when it exists, else from the snapshot itself.
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/homogenization.h>
+#include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cstdio>
 #include <cstdlib>
@@ -109,5 +112,39 @@ void BM_BuildRevSet(benchmark::State& state) {
 BENCHMARK(BM_BuildRevSet)->Unit(benchmark::kMillisecond);
 
 } // namespace
+
+// The REV material point (rev_material_point.h): an REV_5 cut from a 200-grain packing relaxed
+// under the confining pressure, driven by an increment of 1e-4 in gamma22 from the committed
+// state and relaxed to an unbalanced force ratio of 1e-6; arg 1: with the tangent (six more
+// relaxations).
+const micro::Sample& small_relaxed_packing() {
+  static const micro::Sample sample = [] {
+    micro::BiaxialParameters p;
+    p.grains = 200;
+    p.width = 0.04 * std::sqrt(200 / 2500.0);
+    p.threads = 1;
+    p.consolidation_unbalanced_force = 2e-4;
+    return micro::relaxed_specimen(p, 2000);
+  }();
+  return sample;
+}
+
+void BM_RevMaterialPoint(benchmark::State& state) {
+  const micro::Sample& s = small_relaxed_packing();
+  const int basis = micro::central_grain(s);
+  coupling::RevMaterialPoint point(s, basis, 2.5 * s.mean_equal_area_diameter());
+  coupling::CosseratKinematics k;
+  k.strain(1, 1) = -1e-4;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const auto& r = point.evaluate(k, state.range(0) != 0);
+    steps += r.steps;
+    benchmark::DoNotOptimize(r.average.stress.data());
+  }
+  state.counters["members"] = point.members();
+  state.counters["dem_steps"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_RevMaterialPoint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -1,3 +1,5 @@
+#include "boundary_average.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cosmic/coupling/homogenization.h>
@@ -11,54 +13,22 @@
 
 namespace cosmic::coupling {
 
+using detail::average_boundary;
+using detail::AverageScratch;
+using detail::BoundaryEntry;
+using detail::set_nan;
+
 namespace {
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-/// What one boundary particle contributes, relative to the REV's provisional origin.
-struct BoundaryEntry {
-  Vec2 x;      ///< centre relative to the basis particle
-  Vec2 f;      ///< f^(i), (49)
-  double mbar; ///< mbar^(i), (51)
-};
-
-struct SortKey {
-  double angle, distance;
-  int index;
-};
-
 /// Per-thread scratch of one REV evaluation.
 struct Scratch {
-  std::vector<BoundaryEntry> boundary, sorted; ///< sized to the largest REV once
+  std::vector<BoundaryEntry> boundary; ///< sized to the largest REV once
   std::vector<int> candidate;
-  std::vector<SortKey> keys, merged;
+  AverageScratch average;
   std::vector<Vec2> member_x, member_residual; ///< for the Love-Weber residual bound
 };
-
-/// A monotone function of the polar angle of v in [0, 4): orders like atan2, without it.
-double pseudo_angle(const Vec2& v) {
-  const double s = std::abs(v.x()) + std::abs(v.y());
-  // p in [-1, 1], decreasing with the angle on the upper half; the zero vector gets angle 0.
-  const double p = s > 0.0 ? v.x() / s : 1.0;
-  return v.y() >= 0 ? 1.0 - p : 3.0 + p;
-}
-
-bool key_less(const SortKey& p, const SortKey& q) {
-  return p.angle != q.angle ? p.angle < q.angle : p.distance < q.distance;
-}
-
-/// Stable; fast on nearly sorted keys.
-void insertion_sort(SortKey* first, SortKey* last) {
-  if (last - first < 2)
-    return;
-  for (SortKey* i = first + 1; i < last; ++i) {
-    const SortKey key = *i;
-    SortKey* j = i;
-    for (; j > first && key_less(key, *(j - 1)); --j)
-      *j = *(j - 1);
-    *j = key;
-  }
-}
 
 /// Adds to f and mbar the force and moment of the contacts of one grain (its slots) with
 /// grains outside the REV (reference centre `c`, squared radius `r2`) and walls; returns how
@@ -115,17 +85,6 @@ double external_sums(const Contact* a, const Contact* e, const Vec2& c, double r
   return n;
 }
 
-void set_nan(RevResult& r) {
-  r.volume = 0;
-  r.centroid = Vec2(nan, nan);
-  r.stress.setConstant(nan);
-  r.couple_stress = Vec2(nan, nan);
-  r.stress_moment = Vec2(nan, nan);
-  r.moment_imbalance = nan;
-  r.love_weber_stress.setConstant(nan);
-  r.residual_bound = nan;
-}
-
 } // namespace
 
 const char* to_string(RevStatus s) {
@@ -178,10 +137,9 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
   {
     Scratch scratch;
     scratch.boundary.resize(max_members_);
-    scratch.sorted.resize(max_members_);
+
     scratch.candidate.resize(max_members_);
-    scratch.keys.resize(max_members_);
-    scratch.merged.resize(max_members_);
+    scratch.average.reserve(max_members_);
 #pragma omp for schedule(dynamic, 16)
     for (int r = 0; r < nrev; ++r) {
       RevResult& out = results[r];
@@ -250,89 +208,10 @@ void Homogenizer::evaluate(const std::vector<Vec2>& centre,
           visit(far_[f]);
       }
       out.members = nm;
-      out.boundary_particles = nb;
-      if (nb == 0) {
-        set_nan(out);
-        out.status = RevStatus::too_few_boundary_particles;
+      Vec2 xc;
+      if (!average_boundary(entry, nb, n_rim, origin, revs.radius(r), scratch.average, out, xc))
         continue;
-      }
-      // Order by angle about the mean of the boundary centres: unlike the basis particle (which
-      // may itself be a boundary particle, at angle "0" whatever the frame), this pole turns
-      // with the packing, so the polygon does not depend on the frame.
-      Vec2 pole(0, 0);
-      for (int k = 0; k < nb; ++k)
-        pole += entry[k].x;
-      pole /= static_cast<double>(nb);
-      // Sort (angle, distance, index) keys, not the entries; ties (equal directions) are broken
-      // by distance so the order is deterministic. The rim entries [0, n_rim) arrive in
-      // reference angular order: nearly sorted up to a cyclic shift, which a rotation to the
-      // smallest key removes before an insertion sort. The deeper ones are sorted apart and
-      // merged in.
-      auto& keys = scratch.keys; // sized to the largest REV, like merged
-      for (int k = 0; k < nb; ++k) {
-        const Vec2 v = entry[k].x - pole;
-        keys[k] = {pseudo_angle(v), v.squaredNorm(), k};
-      }
-      SortKey* const rim_end = keys.data() + n_rim;
-      if (n_rim > 1)
-        std::rotate(keys.data(), std::min_element(keys.data(), rim_end, key_less), rim_end);
-      insertion_sort(keys.data(), rim_end);
-      insertion_sort(rim_end, keys.data() + nb);
-      if (n_rim < nb) {
-        std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(),
-                   key_less);
-        keys.swap(scratch.merged);
-      }
-      BoundaryEntry* const b = scratch.sorted.data();
-      for (int k = 0; k < nb; ++k)
-        b[k] = entry[keys[k].index];
-      // Every sum runs in polygon order: the results do not depend on the order in which the
-      // members were visited (member lists, thread count, fast or Love-Weber path).
-      for (int k = 0; k < nb; ++k) {
-        out.force_imbalance += b[k].f;
-        out.boundary_moment_sum += b[k].mbar;
-        out.boundary_force_sum += b[k].f.norm();
-      }
-      if (nb < 3) {
-        set_nan(out);
-        out.status = RevStatus::too_few_boundary_particles;
-        continue;
-      }
-      double a2 = 0;
-      Vec2 c6(0, 0);
-      for (int k = 0; k < nb; ++k) {
-        const Vec2& p = b[k].x;
-        const Vec2& q = b[k + 1 < nb ? k + 1 : 0].x;
-        const double w = micro::cross(p, q);
-        a2 += w;
-        c6 += (p + q) * w;
-      }
-      const double area = 0.5 * a2;
-      const double radius = revs.radius(r);
-      if (!(area > 1e-12 * radius * radius)) {
-        set_nan(out);
-        out.status = RevStatus::zero_area;
-        continue;
-      }
-      const Vec2 xc = c6 / (3.0 * a2); // centroid relative to the origin
-      out.volume = area;
-      out.centroid = origin + xc;
-      Eigen::Matrix2d T = Eigen::Matrix2d::Zero();
-      Vec2 mc(0, 0), sm(0, 0);
-      double mimb = 0;
-      for (int k = 0; k < nb; ++k) {
-        const BoundaryEntry& e = b[k];
-        const Vec2 x = e.x - xc;
-        T += e.f * x.transpose();
-        mc += e.mbar * x;
-        const double xf = micro::cross(x, e.f);
-        sm += xf * x;
-        mimb += xf + e.mbar;
-      }
-      out.stress = T / area;
-      out.couple_stress = mc / area;
-      out.stress_moment = sm / area;
-      out.moment_imbalance = mimb;
+      const double area = out.volume;
       if (options.love_weber) {
         out.love_weber_stress = lw / area;
         double bound = 0;

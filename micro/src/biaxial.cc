@@ -201,4 +201,29 @@ void BiaxialTest::load(std::istream& is) {
   sample_.parameters().threads = threads; // thread count is a run option, not state
 }
 
+Sample relaxed_specimen(const BiaxialParameters& p, int hold_steps) {
+  BiaxialTest t(p);
+  while (t.stage() == BiaxialTest::Stage::consolidation)
+    t.advance();
+  Sample s = t.sample();
+  for (auto& w : s.walls().wall)
+    w.control = WallControl::fixed;
+  s.run(hold_steps);
+  return s;
+}
+
+int central_grain(const Sample& s) {
+  if (s.size() == 0)
+    throw std::invalid_argument("central_grain: the sample has no grains");
+  Vec2 mid(0, 0);
+  for (int g = 0; g < s.size(); ++g)
+    mid += s.position(g);
+  mid /= s.size();
+  int best = 0;
+  for (int g = 1; g < s.size(); ++g)
+    if ((s.position(g) - mid).squaredNorm() < (s.position(best) - mid).squaredNorm())
+      best = g;
+  return best;
+}
+
 } // namespace cosmic::micro

@@ -22,14 +22,8 @@ inline const RelaxedPacking& relaxed_packing() {
     p.width = 0.04 * std::sqrt(200 / 2500.0);
     p.threads = 1;
     p.consolidation_unbalanced_force = 2e-4;
-    micro::BiaxialTest t(p);
-    while (t.stage() == micro::BiaxialTest::Stage::consolidation)
-      t.advance();
-    micro::Sample s = t.sample();
-    for (auto& w : s.walls().wall)
-      w.control = micro::WallControl::fixed;
-    s.run(2000);
-    return RelaxedPacking{s.snapshot(7), t.mean_diameter(), s};
+    micro::Sample s = micro::relaxed_specimen(p, 2000);
+    return RelaxedPacking{s.snapshot(7), s.mean_equal_area_diameter(), s};
   }();
   return packing;
 }

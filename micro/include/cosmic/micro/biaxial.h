@@ -111,4 +111,12 @@ private:
   std::int64_t stage_start_step_ = 0;
 };
 
+/// A specimen of `p` consolidated to the confining pressure, then held with fixed walls for
+/// `hold_steps` steps so that the grains settle further: a source state for REVs (the REV
+/// material point of coupling/, tests, benchmarks).
+Sample relaxed_specimen(const BiaxialParameters& p, int hold_steps = 2000);
+
+/// The grain whose centre is nearest to the mean of all centres (the lowest id on ties).
+int central_grain(const Sample& s);
+
 } // namespace cosmic::micro
