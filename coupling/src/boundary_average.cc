@@ -79,8 +79,7 @@ bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2&
   insertion_sort(keys.data(), rim_end);
   insertion_sort(rim_end, keys.data() + nb);
   if (n_rim < nb) {
-    std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(),
-               key_less);
+    std::merge(keys.data(), rim_end, rim_end, keys.data() + nb, scratch.merged.data(), key_less);
     keys.swap(scratch.merged);
   }
   BoundaryEntry* const b = scratch.sorted.data();
@@ -108,7 +107,7 @@ bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2&
     c6 += (p + q) * w;
   }
   const double area = 0.5 * a2;
-    if (!(area > 1e-12 * radius * radius)) {
+  if (!(area > 1e-12 * radius * radius)) {
     set_nan(out);
     out.status = RevStatus::zero_area;
     return false;

@@ -38,7 +38,9 @@ struct AverageScratch {
 /// Fills out.boundary_particles, status, volume, centroid, stress, couple_stress,
 /// stress_moment and the imbalances (NaN averages unless ok) and, if ok, `xc`, the polygon
 /// centroid relative to the origin. Returns whether the REV is ok. Every sum runs in polygon
-/// order: the result does not depend on the order of the entries.
+/// order, so the result does not depend on the order of the entries, except through the pole
+/// of the angular order (their mean, summed in the given order): a last-bit change of it can
+/// swap two entries at equal angle to round-off and so change the last bits of the sums.
 bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2& origin,
                       double radius, AverageScratch& scratch, RevResult& out, Vec2& xc);
 

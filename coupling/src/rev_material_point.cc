@@ -28,7 +28,8 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.ramp_steps >= 1, "ramp_steps must be >= 1");
   check(params_.unbalanced_tolerance > 0.0, "unbalanced_tolerance must be > 0");
   check(params_.check_interval >= 1, "check_interval must be >= 1");
-  check(params_.max_relaxation_steps >= 1, "max_relaxation_steps must be >= 1");
+  check(params_.max_relaxation_steps > params_.ramp_steps,
+        "max_relaxation_steps must exceed ramp_steps (it counts the ramp)");
   check(params_.strain_step > 0.0, "strain_step must be > 0");
 
   // Members by the same test as a RevSet (rev_set.h), on the source's current centres.
@@ -43,8 +44,8 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
     if (g != basis && !inside_rev(source.position(g), origin_, r2))
       continue;
     const micro::PolygonView v = source.world_polygon(g);
-    id[g] = committed_.add_grain(std::vector<Vec2>(v.v, v.v + v.n),
-                                 source.mass(g) / source.area(g));
+    id[g] =
+        committed_.add_grain(std::vector<Vec2>(v.v, v.v + v.n), source.mass(g) / source.area(g));
   }
   // Boundary particles: members touching a non-member or a wall in the source state.
   std::vector<char> is_boundary(source.size(), 0);
@@ -136,13 +137,19 @@ Eigen::Matrix<double, 6, 1> RevMaterialPoint::components(const RevResult& r) {
 }
 
 const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& k, bool tangent) {
+  // A blow-up leaves no trial state behind: commit() then refuses, the committed state is intact.
+  has_trial_ = false;
   trial_ = committed_;
+  response_ = RevMaterialResponse{};
+  try {
+    response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
+                            response_.converged);
+  } catch (...) {
+    trial_ = committed_;
+    throw;
+  }
   trial_kinematics_ = k;
   has_trial_ = true;
-  response_ = RevMaterialResponse{};
-  response_.tangent.setConstant(nan);
-  response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
-                          response_.converged);
   response_.average = average(trial_);
   if (tangent) {
     const Eigen::Matrix<double, 6, 1> base = components(response_.average);

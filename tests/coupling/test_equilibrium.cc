@@ -185,19 +185,23 @@ TEST(HomogenizationAtRest, ResultsIndependentOfThreadsAndEqualForLiveState) {
     EXPECT_EQ(one[k].couple_stress, fast[k].couple_stress) << k;
     EXPECT_EQ(one[k].boundary_particles, fast[k].boundary_particles) << k;
     EXPECT_EQ(one[k].boundary_particles, live[k].boundary_particles) << k;
+    // Another RevSet (other member order): the same to round-off (boundary_average.h).
     EXPECT_EQ(one[k].boundary_particles, fast_thin[k].boundary_particles) << k;
-    EXPECT_EQ(one[k].force_imbalance, fast_thin[k].force_imbalance) << k;
-    EXPECT_EQ(one[k].volume, fast_thin[k].volume) << k;
-    EXPECT_EQ(one[k].stress, fast_thin[k].stress) << k;
-    EXPECT_EQ(one[k].couple_stress, fast_thin[k].couple_stress) << k;
+    EXPECT_LE((one[k].force_imbalance - fast_thin[k].force_imbalance).norm(),
+              1e-12 * one[k].boundary_force_sum)
+        << k;
+    EXPECT_NEAR(one[k].volume, fast_thin[k].volume, 1e-12 * one[k].volume) << k;
+    EXPECT_LE((one[k].stress - fast_thin[k].stress).norm(), 1e-12 * one[k].stress.norm()) << k;
+    EXPECT_LE((one[k].couple_stress - fast_thin[k].couple_stress).norm(),
+              1e-12 * one[k].stress.norm() * p.mean_diameter)
+        << k;
   }
 }
 
 TEST(HomogenizationAtRest, SkippingInteriorMembersIsExactForFarContacts) {
   // Contacts between grains far apart in the reference state (as after large shear) defeat
-  // the reach bound locally; the fast path must still find every boundary particle. With 40
-  // far contacts they raise the reach cap (most REVs scan their whole tail); with 2 they stay
-  // below the 2 % of farthest-reaching grains and are picked up past the cap.
+  // the reach bound locally; the fast path must still find every boundary particle, from the
+  // rim scan or, for members deeper than the rim, from the evaluator's index.
   const auto& p = test::relaxed_packing();
   const int n = static_cast<int>(p.snapshot.grain_count());
   for (int far : {40, 2}) {
@@ -223,9 +227,17 @@ TEST(HomogenizationAtRest, SkippingInteriorMembersIsExactForFarContacts) {
       for (const auto* f : {&fast, &fast_thin}) {
         ASSERT_EQ(full[k].boundary_particles, (*f)[k].boundary_particles) << far << ' ' << k;
         ASSERT_EQ(full[k].status, (*f)[k].status);
-        if (full[k].status == RevStatus::ok) {
-          EXPECT_EQ(full[k].stress, (*f)[k].stress) << k;
-          EXPECT_EQ(full[k].couple_stress, (*f)[k].couple_stress) << k;
+        if (full[k].status != RevStatus::ok)
+          continue;
+        if (f == &fast) { // the same RevSet: to the bit
+          EXPECT_EQ(full[k].stress, fast[k].stress) << k;
+          EXPECT_EQ(full[k].couple_stress, fast[k].couple_stress) << k;
+        } else { // another member order: to round-off (boundary_average.h)
+          const double scale = full[k].stress.norm();
+          EXPECT_LE((full[k].stress - fast_thin[k].stress).norm(), 1e-12 * scale) << k;
+          EXPECT_LE((full[k].couple_stress - fast_thin[k].couple_stress).norm(),
+                    1e-12 * scale * p.mean_diameter)
+              << k;
         }
       }
     }

@@ -146,8 +146,9 @@ TEST(RevMaterialPoint, TangentPredictsAFurtherIncrement) {
   // finite differences and the relaxation tolerance), blockwise with consistent units.
   const double s_tt = (C.topLeftCorner<4, 4>() - C.topLeftCorner<4, 4>().transpose()).norm() /
                       C.topLeftCorner<4, 4>().norm();
-  const double s_mm = (C.bottomRightCorner<2, 2>() - C.bottomRightCorner<2, 2>().transpose()).norm() /
-                      C.bottomRightCorner<2, 2>().norm();
+  const double s_mm =
+      (C.bottomRightCorner<2, 2>() - C.bottomRightCorner<2, 2>().transpose()).norm() /
+      C.bottomRightCorner<2, 2>().norm();
   const double s_tm = (C.topRightCorner<4, 2>() - C.bottomLeftCorner<2, 4>().transpose()).norm() /
                       (C.topRightCorner<4, 2>().norm() + 1e-30);
   EXPECT_LT(s_tt, 0.02) << C;
@@ -176,4 +177,16 @@ TEST(RevMaterialPoint, RefusesBadInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ramp_steps"), std::string::npos) << e.what();
   }
+}
+
+TEST(RevMaterialPoint, BlowUpLeavesNoTrialState) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  RevMaterialPoint point(p.sample, r.basis, r.radius);
+  CosseratKinematics crush;
+  crush.strain = -0.4 * Eigen::Matrix2d::Identity(); // overlaps far past the blow-up limit
+  EXPECT_THROW(point.evaluate(crush), micro::BlowUp);
+  EXPECT_THROW(point.commit(), std::logic_error);
+  // The committed state is intact and still answers.
+  EXPECT_TRUE(point.evaluate(CosseratKinematics{}).converged);
 }

@@ -88,9 +88,10 @@ struct alignas(64) GrainSlots {
 };
 } // namespace detail
 
-/// Evaluates all REVs of a RevSet at one instant. Holds work arrays, so that repeated
-/// evaluations allocate nothing once warmed up. Each REV is computed by one thread from its
-/// members' contacts, so the results are bit-identical for any thread count.
+/// Evaluates all REVs of a RevSet at one instant. Keeps its per-instant arrays and the
+/// membership index between calls (each call allocates only small per-thread scratch). Each REV is
+/// computed by one thread from its members' contacts, so the results are bit-identical for any
+/// thread count.
 class Homogenizer {
 public:
   explicit Homogenizer(const RevSet& revs) : revs_(&revs) {}

@@ -37,15 +37,17 @@ namespace cosmic::coupling {
 /// Macro kinematics at a material point.
 struct CosseratKinematics {
   Eigen::Matrix2d strain = Eigen::Matrix2d::Zero(); ///< gamma(i, j) = gamma_ij [-]
-  Vec2 curvature{0, 0};                              ///< kappa_j = phi,j [1/m]
+  Vec2 curvature{0, 0};                             ///< kappa_j = phi,j [1/m]
 };
 
 struct RevMaterialParameters {
   int ramp_steps = 400;               ///< steps over which a kinematic increment is applied, >= 1
   double unbalanced_tolerance = 1e-6; ///< relaxed: unbalanced force ratio below this, > 0
   int check_interval = 50;            ///< steps between equilibrium checks, >= 1
-  std::int64_t max_relaxation_steps = 200000; ///< per evaluation, >= 1
-  double strain_step = 1e-5;          ///< finite-difference step of the tangent, > 0
+  /// Per drive, ramp included, > ramp_steps; checked every check_interval steps, so a drive
+  /// may run up to check_interval - 1 steps past it.
+  std::int64_t max_relaxation_steps = 200000;
+  double strain_step = 1e-5; ///< finite-difference step of the tangent, > 0
 };
 
 struct RevMaterialResponse {
@@ -69,7 +71,8 @@ public:
 
   /// The trial state for the total kinematics `k`: drives the boundary particles from the
   /// committed state to it, relaxes the interior, and averages. With `tangent`, also the
-  /// finite-difference tangent at the trial state. Throws micro::BlowUp if the DEM blows up.
+  /// finite-difference tangent at the trial state. Throws micro::BlowUp if the DEM blows up
+  /// (then there is no trial state: commit() throws, the committed state is unchanged).
   const RevMaterialResponse& evaluate(const CosseratKinematics& k, bool tangent = false);
   /// The trial state becomes the committed one.
   void commit();
@@ -85,8 +88,8 @@ public:
 
 private:
   /// Drives `s` (at kinematics `from`) to `to` and relaxes it; returns the steps taken.
-  std::int64_t drive(micro::Sample& s, const CosseratKinematics& from,
-                     const CosseratKinematics& to, double& unbalanced, bool& converged) const;
+  std::int64_t drive(micro::Sample& s, const CosseratKinematics& from, const CosseratKinematics& to,
+                     double& unbalanced, bool& converged) const;
   RevResult average(const micro::Sample& s) const;
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
 
