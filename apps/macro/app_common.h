@@ -1,7 +1,9 @@
 #pragma once
-// Shared command-line handling of the macro apps: `app [file.prm] [--overwrite]`.
+// Shared main() and command-line handling of the macro apps: `app [file.prm] [--overwrite]`.
 // Without a file, the app's default .prm is taken from the working directory if present,
 // else from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+#include <deal.II/base/mpi.h>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
@@ -43,6 +45,19 @@ inline std::string relative_to(const std::string& prm_file, const std::string& p
   if (path.empty() || std::filesystem::path(path).is_absolute())
     return path;
   return (std::filesystem::path(prm_file).parent_path() / path).lexically_normal().string();
+}
+
+/// The apps' main(): MPI initialized and finalized around `run(argc, argv)`, one thread per
+/// rank; an exception is reported as "<app>: error: <what>" with exit status 1.
+template <class Run>
+int mpi_main(const char* app, int argc, char** argv, Run run) {
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << app << ": error: " << e.what() << std::endl;
+    return 1;
+  }
 }
 
 } // namespace cosmic::apps

@@ -3,6 +3,7 @@
 //                                [amg_strong_threshold=0.7] [amg_aggressive_levels=1]
 // A unit square specimen (rough platens, confining pressure, compression) with Q2/Q1;
 // 150 cells per side give 204,003 DoFs. Prints one line of figures per run.
+#include "app_common.h"
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
@@ -72,11 +73,5 @@ int run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "macro_benchmark: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return cosmic::apps::mpi_main("macro_benchmark", argc, argv, run);
 }

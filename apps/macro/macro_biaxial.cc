@@ -113,11 +113,5 @@ int run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "macro_biaxial: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return cosmic::apps::mpi_main("macro_biaxial", argc, argv, run);
 }

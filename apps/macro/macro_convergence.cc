@@ -86,11 +86,5 @@ int run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "macro_convergence: error: " << e.what() << std::endl;
-    return 1;
-  }
+  return cosmic::apps::mpi_main("macro_convergence", argc, argv, run);
 }
