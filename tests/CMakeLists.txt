@@ -12,6 +12,7 @@ add_executable(test_micro
   micro/test_neighbor_list.cc
   micro/test_packing.cc
   micro/test_overlap.cc
+  micro/test_overlap_walls.cc
   micro/test_atomic_file.cc
   micro/test_snapshot_io.cc
   micro/test_vtk_output.cc
