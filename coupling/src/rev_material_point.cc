@@ -1,5 +1,6 @@
 #include "boundary_average.h"
 
+#include <cmath>
 #include <cosmic/coupling/rev_material_point.h>
 #include <limits>
 #include <stdexcept>
@@ -31,6 +32,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.max_relaxation_steps > params_.ramp_steps,
         "max_relaxation_steps must exceed ramp_steps (it counts the ramp)");
   check(params_.strain_step > 0.0, "strain_step must be > 0");
+  check(params_.relaxation_damping >= 0.0, "relaxation_damping must be >= 0");
 
   // Members by the same test as a RevSet (rev_set.h), on the source's current centres.
   origin_ = source.position(basis);
@@ -71,6 +73,11 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
                                    std::to_string(basis) + " has " +
                                    std::to_string(boundary_.size()) +
                                    " boundary particles; at least 3 are needed");
+  double mass = 0;
+  for (int g = 0; g < committed_.size(); ++g)
+    mass += committed_.mass(g) / committed_.size();
+  committed_.set_background_damping(params_.relaxation_damping *
+                                    std::sqrt(p.contact.normal.stiffness / mass));
   committed_.evaluate_forces();
   mean_diameter_ = committed_.mean_equal_area_diameter();
   trial_ = committed_;

@@ -60,6 +60,12 @@ double Sample::angular_velocity(int g) const {
   return dofs_.r[1][3 * g + 2] / params_.time_step;
 }
 
+void Sample::set_background_damping(double c) {
+  if (!(c >= 0.0))
+    throw std::invalid_argument("set_background_damping: the damping must be >= 0 [1/s]");
+  background_damping_ = c;
+}
+
 void Sample::prescribe_motion(int g, const Vec2& v, double omega) {
   set_velocity(g, v, omega);
   for (int k = 0; k < 3; ++k) {
@@ -279,6 +285,12 @@ void Sample::step() {
     accel_[3 * g + 1] = force_[g].y() / mass_[g];
     accel_[3 * g + 2] = torque_[g] / inertia_[g];
   }
+  if (background_damping_ > 0.0) // on the predicted velocities; prescribed dofs ignore accel_
+    for (int g = 0; g < n; ++g) {
+      accel_[3 * g] -= background_damping_ * velocity_[g].x();
+      accel_[3 * g + 1] -= background_damping_ * velocity_[g].y();
+      accel_[3 * g + 2] -= background_damping_ * omega_[g];
+    }
   correct(params_.integrator, dofs_, accel_.data(), dt, prescribed_.data());
   ++step_;
   time_ += dt;

@@ -133,4 +133,3 @@ TEST(HalfplaneOverlap, NoContactOnTheFreeSide) {
     EXPECT_FALSE(halfplane_overlap(view(p), point, n, o)) << "case " << t;
   }
 }
-

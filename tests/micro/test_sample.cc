@@ -2,6 +2,8 @@
 // change results, a free packing conserves momentum.
 #include "shapes.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cosmic/micro/sample.h>
 #include <gtest/gtest.h>
 #include <random>
@@ -125,4 +127,35 @@ TEST(Sample, LoadRejectsGarbage) {
   const std::string full = buffer.str();
   std::stringstream truncated(full.substr(0, full.size() / 2));
   EXPECT_THROW(Sample::load(truncated), std::runtime_error);
+}
+
+TEST(Sample, BackgroundDampingDecaysFreeMotionExponentially) {
+  // Two grains far apart (no contacts): dv/dt = -c v, so v(t) = v0 exp(-c t), omega alike, to
+  // first order in dt (the damping acts on the predicted velocities); a prescribed grain keeps
+  // its motion.
+  auto error_after_unit_decay = [](double dt) {
+    SampleParameters p;
+    p.contact.normal.stiffness = 1e7;
+    p.time_step = dt;
+    p.skin = 0.02;
+    Sample s(p);
+    std::mt19937_64 rng(7);
+    const int a = s.add_grain(test::random_convex(rng, Vec2(0, 0), 0.04), 2000.0);
+    const int b = s.add_grain(test::random_convex(rng, Vec2(1, 0), 0.04), 2000.0);
+    s.set_velocity(a, Vec2(0.3, -0.2), 4.0);
+    s.prescribe_motion(b, Vec2(0.1, 0.0), 1.0);
+    EXPECT_THROW(s.set_background_damping(-1.0), std::invalid_argument);
+    const double c = 50.0; // 1/s
+    s.set_background_damping(c);
+    s.run(static_cast<std::int64_t>(std::lround(1.0 / (c * dt)))); // c t = 1
+    const double decay = std::exp(-1.0);
+    EXPECT_DOUBLE_EQ(s.velocity(b).x(), 0.1);
+    EXPECT_DOUBLE_EQ(s.angular_velocity(b), 1.0);
+    return std::max({std::abs(s.velocity(a).x() / (0.3 * decay) - 1),
+                     std::abs(s.velocity(a).y() / (-0.2 * decay) - 1),
+                     std::abs(s.angular_velocity(a) / (4.0 * decay) - 1)});
+  };
+  const double e1 = error_after_unit_decay(1e-5), e2 = error_after_unit_decay(0.5e-5);
+  EXPECT_LT(e1, 1e-3);
+  EXPECT_NEAR(e1 / e2, 2.0, 0.3) << e1 << " " << e2; // first order
 }

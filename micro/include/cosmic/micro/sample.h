@@ -74,6 +74,12 @@ public:
 
   // ---- kinematic control ----
   /// Grain g moves with velocity v and angular velocity omega, whatever the forces.
+  /// Viscous damping of the free grains [1/s]: their accelerations become F/m - c v and
+  /// M/I - c omega. A relaxation aid: it vanishes at rest, so equilibria are unchanged, and the
+  /// contact forces, reactions and diagnostics do not include it. Not saved with the state;
+  /// 0 (the default) is the plain DEM. Throws std::invalid_argument for c < 0.
+  void set_background_damping(double c);
+  double background_damping() const { return background_damping_; }
   void prescribe_motion(int g, const Vec2& v, double omega);
   void release(int g);
   bool is_prescribed(int g) const { return prescribed_[3 * g] != 0; }
@@ -161,6 +167,7 @@ private:
   std::vector<Vec2> force_;
   std::vector<double> torque_, accel_;
   double max_overlap_ratio_ = 0;
+  double background_damping_ = 0; ///< [1/s], see set_background_damping; not saved
   int max_overlap_pair_ = -1;
 };
 
