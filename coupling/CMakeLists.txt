@@ -1,4 +1,4 @@
-# coupling: homogenization operator and REV material point (issue 3, FE2 issue).
+# coupling: homogenization operator and REV material point (docs/homogenization.md).
 # Depends only on micro (no deal.II), so it is unit-tested and benchmarked alone.
 add_library(cosmic_coupling
   src/rev_set.cc

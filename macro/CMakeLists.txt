@@ -1,4 +1,4 @@
-# macro: deal.II Cosserat FE model (issue 4).
+# macro: deal.II Cosserat FE model (docs/macro.md).
 
 # A shared library: constitutive models register themselves from static initialisers,
 # which a static archive would drop when no symbol of their object file is referenced.

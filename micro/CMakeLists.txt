@@ -2,6 +2,10 @@
 add_library(cosmic_micro
   src/polygon.cc
   src/overlap.cc
+  src/overlap_derivatives.cc
+  src/static_contacts.cc
+  src/dof_constraints.cc
+  src/static_equilibrium.cc
   src/integrator.cc
   src/walls.cc
   src/neighbor_list.cc

@@ -13,6 +13,8 @@ add_executable(test_micro
   micro/test_packing.cc
   micro/test_overlap.cc
   micro/test_overlap_walls.cc
+  micro/test_overlap_derivatives.cc
+  micro/test_static_equilibrium.cc
   micro/test_atomic_file.cc
   micro/test_snapshot_io.cc
   micro/test_vtk_output.cc

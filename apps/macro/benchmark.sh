@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs macro_benchmark on 1 and 2 ranks (CG + BoomerAMG and MUMPS) and prints the machine
-# load before and after, for docs/performance-macro.md. Usage: benchmark.sh [build] [cells]
+# load before and after, for docs/performance.md (section "Macro scale"). Usage:
+# benchmark.sh [build] [cells]
 set -euo pipefail
 build=${1:-build}
 cells=${2:-150}

@@ -1,4 +1,4 @@
-// macro_biaxial: the biaxial specimen as a Cosserat continuum (issue 4).
+// macro_biaxial: the biaxial specimen as a Cosserat continuum (docs/macro.md).
 //   mpirun -np N macro_biaxial [file.prm] [--overwrite]
 // Writes <Output/Directory>/stress_strain.csv (T22 from the platen reactions against eps22,
 // compression negative), biaxial.pvd + .pvtu/.vtu fields, and parameters.prm (as used).

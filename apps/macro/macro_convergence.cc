@@ -1,4 +1,4 @@
-// macro_convergence: mesh-convergence study with a manufactured solution (issue 4).
+// macro_convergence: mesh-convergence study with a manufactured solution (docs/macro.md).
 //   mpirun -np N macro_convergence [file.prm] [--overwrite]
 // Prints and writes <Output/Directory>/convergence.txt (deal.II ConvergenceTable). If the
 // minimum rates are > 0, exits non-zero when the observed rates on the finest pair of meshes

@@ -135,4 +135,33 @@ bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2&
   return true;
 }
 
+void average_boundary_derivative(const BoundaryEntry* entry, const BoundaryEntry* d_entry, int nb,
+                                 const AverageScratch& scratch, const RevResult& r, const Vec2& xc,
+                                 Eigen::Matrix2d& d_stress, Vec2& d_couple) {
+  using micro::cross;
+  double a2 = 0, da2 = 0;
+  Vec2 dc6(0, 0);
+  for (int k = 0; k < nb; ++k) {
+    const int i = scratch.keys[k].index, j = scratch.keys[k + 1 < nb ? k + 1 : 0].index;
+    const Vec2 &p = entry[i].x, &q = entry[j].x, &dp = d_entry[i].x, &dq = d_entry[j].x;
+    const double w = cross(p, q), dw = cross(dp, q) + cross(p, dq);
+    a2 += w;
+    da2 += dw;
+    dc6 += (dp + dq) * w + (p + q) * dw;
+  }
+  const Vec2 dxc = dc6 / (3.0 * a2) - xc * (da2 / a2);
+  Eigen::Matrix2d dT = Eigen::Matrix2d::Zero();
+  Vec2 dm(0, 0);
+  for (int k = 0; k < nb; ++k) {
+    const BoundaryEntry& e = entry[k];
+    const BoundaryEntry& d = d_entry[k];
+    const Vec2 x = e.x - xc, dx = d.x - dxc;
+    dT += d.f * x.transpose() + e.f * dx.transpose();
+    dm += d.mbar * x + e.mbar * dx;
+  }
+  const double area = r.volume, rel = da2 / a2;
+  d_stress = dT / area - r.stress * rel;
+  d_couple = dm / area - r.couple_stress * rel;
+}
+
 } // namespace cosmic::coupling::detail

@@ -44,6 +44,15 @@ struct AverageScratch {
 bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2& origin,
                       double radius, AverageScratch& scratch, RevResult& out, Vec2& xc);
 
+/// The derivatives of <T> (61) and <m> (67)_2 along one direction of change of the entries:
+/// d_entry[k] is the derivative of entry[k] (the same order as `entry`). The polygon order is
+/// that of the average_boundary call that produced `r` and `xc` from the same entries with the
+/// same `scratch`, and r must be ok. Exact: the linearization of the shoelace area and centroid
+/// and of the sums, at fixed polygon order.
+void average_boundary_derivative(const BoundaryEntry* entry, const BoundaryEntry* d_entry, int nb,
+                                 const AverageScratch& scratch, const RevResult& r, const Vec2& xc,
+                                 Eigen::Matrix2d& d_stress, Vec2& d_couple);
+
 /// Sets the quantities that would divide by V_R to NaN.
 void set_nan(RevResult& r);
 

@@ -1,8 +1,10 @@
 #include "boundary_average.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cosmic/coupling/rev_material_point.h>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -19,6 +21,18 @@ void check(bool ok, const std::string& what) {
 
 } // namespace
 
+const char* to_string(RevSolvePath p) {
+  switch (p) {
+  case RevSolvePath::newton:
+    return "newton";
+  case RevSolvePath::dynamic:
+    return "dynamic";
+  case RevSolvePath::dynamic_polished:
+    return "dynamic+newton";
+  }
+  return "?";
+}
+
 RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, double radius,
                                    const RevMaterialParameters& parameters)
     : params_(parameters), radius_(radius) {
@@ -33,6 +47,15 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
         "max_relaxation_steps must exceed ramp_steps (it counts the ramp)");
   check(params_.strain_step > 0.0, "strain_step must be > 0");
   check(params_.relaxation_damping >= 0.0, "relaxation_damping must be >= 0");
+  check(params_.max_grain_move > 0.0, "max_grain_move must be > 0");
+  check(params_.newton.tolerance > 0.0, "newton.tolerance must be > 0");
+  check(params_.newton.max_iterations >= 1, "newton.max_iterations must be >= 1");
+  check(params_.newton.max_halvings >= 0, "newton.max_halvings must be >= 0");
+  check(params_.newton.regularization >= 0.0, "newton.regularization must be >= 0");
+  check(params_.newton.max_overlap_ratio > 0.0, "newton.max_overlap_ratio must be > 0");
+  check(params_.solver == RevSolver::dynamic || !source.parameters().contact.tangential.enabled,
+        "solver newton needs the normal contact law alone (the tangential law has a history); "
+        "use solver dynamic");
 
   // Members by the same test as a RevSet (rev_set.h), on the source's current centres.
   origin_ = source.position(basis);
@@ -82,6 +105,90 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   mean_diameter_ = committed_.mean_equal_area_diameter();
   trial_ = committed_;
   response_.tangent.setConstant(nan);
+  if (params_.solver != RevSolver::newton)
+    return;
+  // The static solver's boundary constraints: every dof of a boundary particle is held.
+  const int nb = static_cast<int>(boundary_.size());
+  contacts_ = micro::StaticContacts(committed_);
+  constraints_ = micro::DofConstraints(contacts_.dofs());
+  constraint_rates_ = Eigen::MatrixXd::Zero(3 * nb, 6);
+  for (int b = 0; b < nb; ++b) {
+    const Vec2& X = boundary_ref_[b];
+    for (int c = 0; c < 3; ++c)
+      constraints_.fix(3 * boundary_[b] + c);
+    constraint_rates_.block<1, 2>(3 * b, 0) = X.transpose();     // x: gamma11, gamma12
+    constraint_rates_.block<1, 2>(3 * b + 1, 2) = X.transpose(); // y: gamma21, gamma22
+    constraint_rates_.block<1, 2>(3 * b + 2, 4) = X.transpose(); // theta: kappa1, kappa2
+  }
+  constraints_.close();
+}
+
+Eigen::VectorXd RevMaterialPoint::constraint_values(const CosseratKinematics& k) const {
+  const int nb = static_cast<int>(boundary_.size());
+  Eigen::VectorXd b(3 * nb);
+  for (int i = 0; i < nb; ++i) {
+    const Vec2& X = boundary_ref_[i];
+    const Vec2 x = origin_ + X + k.strain * X;
+    b(3 * i) = x.x();
+    b(3 * i + 1) = x.y();
+    b(3 * i + 2) = k.curvature.dot(X);
+  }
+  return b;
+}
+
+void RevMaterialPoint::apply(micro::Sample& s, const Eigen::VectorXd& q) const {
+  for (int g = 0; g < s.size(); ++g)
+    s.set_position(g, Vec2(q(3 * g), q(3 * g + 1)), q(3 * g + 2));
+  s.set_at_rest();
+  s.evaluate_forces();
+}
+
+bool RevMaterialPoint::newton(Eigen::VectorXd& q, const CosseratKinematics& to,
+                              micro::StaticEquilibrium& solver,
+                              micro::StaticSolverReport& report) const {
+  const Eigen::VectorXd predictor = q;
+  report = solver.solve(q, constraint_values(to));
+  if (!report.converged || !report.stable)
+    return false;
+  double move = 0;
+  for (int g = 0; g < contacts_.grains(); ++g) {
+    const double dx = (q.segment<2>(3 * g) - predictor.segment<2>(3 * g)).norm();
+    const double arc = std::abs(q(3 * g + 2) - predictor(3 * g + 2)) * committed_.radius(g);
+    move = std::max(move, std::max(dx, arc));
+  }
+  return move <= params_.max_grain_move * mean_diameter_;
+}
+
+Eigen::Matrix<double, 6, 6>
+RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver) const {
+  Eigen::MatrixXd dq, dR;
+  solver.sensitivities(constraint_rates_, dq, dR);
+  const int nb = static_cast<int>(boundary_.size());
+  std::vector<detail::BoundaryEntry> entry(nb), d_entry(nb);
+  for (int b = 0; b < nb; ++b) {
+    const int g = boundary_[b];
+    entry[b] = {trial_.position(g) - origin_, -Vec2(trial_.contact_force(g)),
+                -trial_.contact_moment(g)};
+  }
+  detail::AverageScratch scratch;
+  scratch.reserve(nb);
+  RevResult r;
+  Vec2 xc;
+  Eigen::Matrix<double, 6, 6> C = Eigen::Matrix<double, 6, 6>::Constant(nan);
+  if (!detail::average_boundary(entry.data(), nb, 0, origin_, radius_, scratch, r, xc))
+    return C;
+  for (int c = 0; c < 6; ++c) {
+    for (int b = 0; b < nb; ++b) {
+      const int g = boundary_[b];
+      d_entry[b] = {Vec2(dq(3 * g, c), dq(3 * g + 1, c)), Vec2(dR(3 * g, c), dR(3 * g + 1, c)),
+                    dR(3 * g + 2, c)};
+    }
+    Eigen::Matrix2d dT;
+    Vec2 dm;
+    detail::average_boundary_derivative(entry.data(), d_entry.data(), nb, scratch, r, xc, dT, dm);
+    C.col(c) << dT(0, 0), dT(0, 1), dT(1, 0), dT(1, 1), dm.x(), dm.y();
+  }
+  return C;
 }
 
 std::int64_t RevMaterialPoint::drive(micro::Sample& s, const CosseratKinematics& from,
@@ -148,17 +255,60 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   has_trial_ = false;
   trial_ = committed_;
   response_ = RevMaterialResponse{};
+  bool at_newton_equilibrium = false;
+  std::optional<micro::StaticEquilibrium> solver;
+  if (params_.solver == RevSolver::newton)
+    solver.emplace(contacts_, constraints_, mean_diameter_, params_.newton);
+  // Newton from q; on success the trial state takes its solution and `path`.
+  const auto try_newton = [&](Eigen::VectorXd& q, RevSolvePath path) {
+    micro::StaticSolverReport rep;
+    at_newton_equilibrium = newton(q, k, *solver, rep);
+    response_.newton_iterations += rep.iterations;
+    response_.newton_residual = rep.residual_ratio;
+    response_.zero_modes = rep.zero_modes;
+    if (at_newton_equilibrium) {
+      apply(trial_, q);
+      response_.path = path;
+      response_.converged = true;
+    }
+  };
   try {
-    response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
-                            response_.converged);
+    if (params_.solver == RevSolver::newton) {
+      // Predictor: the committed state moved by the affine motion of the increment.
+      Eigen::VectorXd q = contacts_.configuration(committed_);
+      const Eigen::Matrix2d dg = k.strain - committed_kinematics_.strain;
+      const Vec2 dk = k.curvature - committed_kinematics_.curvature;
+      for (int g = 0; g < committed_.size(); ++g) {
+        const Vec2 X = committed_.position(g) - origin_;
+        q.segment<2>(3 * g) += dg * X;
+        q(3 * g + 2) += dk.dot(X);
+      }
+      try_newton(q, RevSolvePath::newton);
+      response_.fallback = !at_newton_equilibrium;
+    }
+    if (!at_newton_equilibrium) {
+      response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
+                              response_.converged);
+      response_.path = RevSolvePath::dynamic;
+      if (params_.solver == RevSolver::newton) {
+        // Polish the end state of the dynamics with Newton; keep it if that works.
+        Eigen::VectorXd q = contacts_.configuration(trial_);
+        try_newton(q, RevSolvePath::dynamic_polished);
+      }
+    }
   } catch (...) {
     trial_ = committed_;
     throw;
   }
+  if (at_newton_equilibrium)
+    response_.unbalanced_force_ratio = trial_.diagnostics().unbalanced_force_ratio;
   trial_kinematics_ = k;
   has_trial_ = true;
   response_.average = average(trial_);
-  if (tangent) {
+  if (tangent && at_newton_equilibrium) {
+    response_.tangent = condensed_tangent(*solver);
+    response_.condensed_tangent = true;
+  } else if (tangent) {
     const Eigen::Matrix<double, 6, 1> base = components(response_.average);
     for (int c = 0; c < 6; ++c) {
       CosseratKinematics perturbed = k;

@@ -24,7 +24,7 @@ namespace {
 const FEValuesExtractors::Vector displacement(0);
 const FEValuesExtractors::Scalar rotation(2);
 
-/// gamma = grad u + eps phi (eps_12 = 1, eps_21 = -1): the Cosserat strain of method.md §4.
+/// gamma = grad u + eps phi (eps_12 = 1, eps_21 = -1): the Cosserat strain of docs/method.md §4.
 Tensor<2, 2> cosserat_strain(const Tensor<2, 2>& grad_u, double phi) {
   Tensor<2, 2> gamma = grad_u;
   gamma[0][1] += phi;

@@ -51,6 +51,11 @@ void Sample::set_position(int g, const Vec2& x, double theta) {
   dofs_.r[0][3 * g + 2] = theta;
 }
 
+void Sample::set_at_rest() {
+  for (int order = 1; order < 6; ++order)
+    std::fill(dofs_.r[order].begin(), dofs_.r[order].end(), 0.0);
+}
+
 Vec2 Sample::velocity(int g) const {
   const double dt = params_.time_step;
   return {dofs_.r[1][3 * g] / dt, dofs_.r[1][3 * g + 1] / dt};

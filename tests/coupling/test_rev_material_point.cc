@@ -1,4 +1,4 @@
-// The REV material point (method.md section 5) on the relaxed 200-grain packing: zero drive
+// The REV material point (docs/method.md section 5) on the relaxed 200-grain packing: zero drive
 // gives the source's averages, the relaxed REV is in force and moment balance, compression
 // raises the pressure, trial/commit/revert keep the history, the finite-difference tangent
 // predicts the response to a further increment, bad input is refused.
@@ -189,4 +189,202 @@ TEST(RevMaterialPoint, BlowUpLeavesNoTrialState) {
   EXPECT_THROW(point.commit(), std::logic_error);
   // The committed state is intact and still answers.
   EXPECT_TRUE(point.evaluate(CosseratKinematics{}).converged);
+}
+
+// ---- The static solver (solver newton, the default) against the damped dynamics ----
+
+namespace {
+
+coupling::RevMaterialParameters dynamic_parameters() {
+  coupling::RevMaterialParameters p;
+  p.solver = coupling::RevSolver::dynamic;
+  p.unbalanced_tolerance = 1e-8; // tight, so that the comparison measures the solvers
+  return p;
+}
+
+Eigen::Matrix<double, 6, 1> components(const coupling::RevResult& r) {
+  Eigen::Matrix<double, 6, 1> c;
+  c << r.stress(0, 0), r.stress(0, 1), r.stress(1, 0), r.stress(1, 1), r.couple_stress.x(),
+      r.couple_stress.y();
+  return c;
+}
+
+/// |difference| relative to the norm of <T> (stress rows) and of <m> scaled by d (couple rows).
+double relative_difference(const coupling::RevResult& a, const coupling::RevResult& b, double d) {
+  const double st = (a.stress - b.stress).norm() / a.stress.norm();
+  const double sm = (a.couple_stress - b.couple_stress).norm() / (a.stress.norm() * d);
+  return std::max(st, sm);
+}
+
+CosseratKinematics mixed_increment(double d) {
+  CosseratKinematics k;
+  k.strain << 0.5e-4, 0.2e-4, -0.1e-4, -1e-4;
+  k.curvature = Vec2(0.01, -0.02) / d;
+  return k;
+}
+
+} // namespace
+
+TEST(RevMaterialPointNewton, EqualsTheDampedDynamics) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  RevMaterialPoint newton(p.sample, r.basis, r.radius);
+  RevMaterialPoint dynamic(p.sample, r.basis, r.radius, dynamic_parameters());
+  for (const CosseratKinematics& k : {CosseratKinematics{}, mixed_increment(p.mean_diameter)}) {
+    const auto a = newton.evaluate(k);
+    const auto b = dynamic.evaluate(k);
+    ASSERT_EQ(a.path, coupling::RevSolvePath::newton);
+    ASSERT_TRUE(b.converged) << b.unbalanced_force_ratio;
+    EXPECT_FALSE(a.fallback);
+    EXPECT_LT(a.newton_residual, 1e-9);
+    EXPECT_LT(a.unbalanced_force_ratio, 1e-8); // Sample's own forces balance at the solution
+    EXPECT_LT(relative_difference(a.average, b.average, p.mean_diameter), 1e-4)
+        << a.average.stress << "\nvs\n"
+        << b.average.stress;
+    // The same grains in the same places.
+    double move = 0;
+    for (int g = 0; g < newton.members(); ++g)
+      move = std::max(
+          move, (newton.trial_state().position(g) - dynamic.trial_state().position(g)).norm());
+    EXPECT_LT(move, 1e-6 * p.mean_diameter);
+  }
+}
+
+TEST(RevMaterialPointNewton, CondensedTangentEqualsCentralDifferences) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  RevMaterialPoint point(p.sample, r.basis, r.radius);
+  const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  point.evaluate(k);
+  point.commit();
+  // At a committed state with the mixed increment applied once more.
+  CosseratKinematics k2 = k;
+  k2.strain *= 2;
+  k2.curvature *= 2;
+  const auto res = point.evaluate(k2, true);
+  ASSERT_TRUE(res.condensed_tangent);
+  const Eigen::Matrix<double, 6, 6> C = res.tangent;
+  for (int c = 0; c < 6; ++c) {
+    const double h = c < 4 ? 1e-7 : 1e-7 / p.mean_diameter;
+    CosseratKinematics kp = k2, km = k2;
+    if (c < 4) {
+      kp.strain(c / 2, c % 2) += h;
+      km.strain(c / 2, c % 2) -= h;
+    } else {
+      kp.curvature(c - 4) += h;
+      km.curvature(c - 4) -= h;
+    }
+    const auto rp = point.evaluate(kp);
+    ASSERT_EQ(rp.path, coupling::RevSolvePath::newton);
+    const Eigen::Matrix<double, 6, 1> fp = components(rp.average);
+    const Eigen::Matrix<double, 6, 1> fm = components(point.evaluate(km).average);
+    const Eigen::Matrix<double, 6, 1> fd = (fp - fm) / (2 * h);
+    // Per column, stress rows and couple rows each relative to the column's own size.
+    EXPECT_LT((C.col(c).head<4>() - fd.head<4>()).norm(), 1e-2 * fd.head<4>().norm())
+        << "column " << c << "\ncondensed " << C.col(c).transpose() << "\ndifferences "
+        << fd.transpose();
+    EXPECT_LT((C.col(c).tail<2>() - fd.tail<2>()).norm(),
+              1e-2 * fd.tail<2>().norm() + 1e-6 * fd.head<4>().norm() * p.mean_diameter)
+        << "column " << c << "\ncondensed " << C.col(c).transpose() << "\ndifferences "
+        << fd.transpose();
+  }
+}
+
+TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  // Any grain motion counts as "too far": Newton's result is refused, the dynamics take over
+  // and their end state cannot be polished either.
+  coupling::RevMaterialParameters forced;
+  forced.max_grain_move = 1e-14;
+  forced.unbalanced_tolerance = 1e-8;
+  RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
+  const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  const auto a = point.evaluate(k, true);
+  EXPECT_TRUE(a.fallback);
+  EXPECT_EQ(a.path, coupling::RevSolvePath::dynamic);
+  EXPECT_TRUE(a.converged);
+  EXPECT_LT(a.unbalanced_force_ratio, 1e-8);
+  EXPECT_FALSE(a.condensed_tangent);
+  EXPECT_GT(a.steps, 0);
+  EXPECT_TRUE(a.tangent.allFinite());
+  point.revert();
+  const auto b = point.evaluate(k, true);
+  EXPECT_EQ(a.average.stress, b.average.stress);
+  EXPECT_EQ(a.average.couple_stress, b.average.couple_stress);
+  EXPECT_EQ(a.tangent, b.tangent);
+  // One Newton iteration is not enough from the predictor, but polishes the dynamics' state.
+  coupling::RevMaterialParameters short_newton;
+  short_newton.newton.max_iterations = 1;
+  RevMaterialPoint polished(p.sample, r.basis, r.radius, short_newton);
+  CosseratKinematics big = k;
+  big.strain *= 20;
+  const auto c = polished.evaluate(big, true);
+  EXPECT_TRUE(c.fallback);
+  EXPECT_EQ(c.path, coupling::RevSolvePath::dynamic_polished);
+  EXPECT_LT(c.newton_residual, 1e-9);
+  EXPECT_TRUE(c.condensed_tangent);
+  polished.revert();
+  EXPECT_EQ(polished.evaluate(big, true).average.stress, c.average.stress);
+}
+
+TEST(RevMaterialPointNewton, RattlersAreRegularizedWithoutChangingTheAverages) {
+  // The source with the basis grain shrunk to 95 % about its centre: it touches nothing.
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  micro::Sample src(p.sample.parameters());
+  for (int g = 0; g < p.sample.size(); ++g) {
+    const micro::PolygonView v = p.sample.world_polygon(g);
+    std::vector<Vec2> poly(v.v, v.v + v.n);
+    if (g == r.basis)
+      for (Vec2& x : poly)
+        x = p.sample.position(g) + 0.95 * (x - p.sample.position(g));
+    src.add_grain(poly, p.sample.mass(g) / p.sample.area(g));
+  }
+  for (int g = 0; g < src.size(); ++g)
+    src.set_position(g, p.sample.position(g), 0.0);
+  src.walls() = p.sample.walls();
+  src.evaluate_forces();
+  coupling::RevMaterialParameters weak, strong;
+  weak.newton.regularization = 1e-11;
+  strong.newton.regularization = 1e-6;
+  // Converged to round-off, so that what remains is the regularization's own effect.
+  weak.newton.tolerance = strong.newton.tolerance = 5e-12;
+  RevMaterialPoint a(src, r.basis, r.radius, weak), b(src, r.basis, r.radius, strong);
+  const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  const auto ra = a.evaluate(k, true);
+  const auto rb = b.evaluate(k, true);
+  ASSERT_EQ(ra.path, coupling::RevSolvePath::newton)
+      << ra.newton_iterations << " iterations, residual " << ra.newton_residual << ", zero modes "
+      << ra.zero_modes;
+  ASSERT_EQ(rb.path, coupling::RevSolvePath::newton);
+  EXPECT_GE(ra.zero_modes, 3); // the rattler's x, y, theta
+  EXPECT_LT(relative_difference(ra.average, rb.average, p.mean_diameter), 1e-12);
+  // The tangent changes only by the regularization's order.
+  EXPECT_LT((ra.tangent - rb.tangent).norm(), 1e-4 * ra.tangent.norm());
+}
+
+TEST(RevMaterialPointNewton, RefusesBadNewtonParameters) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  const auto refused = [&](coupling::RevMaterialParameters bad, const std::string& entry) {
+    try {
+      RevMaterialPoint(p.sample, r.basis, r.radius, bad);
+      ADD_FAILURE() << "accepted a bad " << entry;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(entry), std::string::npos) << e.what();
+    }
+  };
+  coupling::RevMaterialParameters bad;
+  bad.newton.tolerance = 0;
+  refused(bad, "newton.tolerance");
+  bad = {};
+  bad.newton.max_iterations = 0;
+  refused(bad, "newton.max_iterations");
+  bad = {};
+  bad.newton.regularization = -1;
+  refused(bad, "newton.regularization");
+  bad = {};
+  bad.max_grain_move = 0;
+  refused(bad, "max_grain_move");
 }

@@ -1,4 +1,4 @@
-// The FE model against closed-form solutions of method.md §4: simple shear of a layer, pure
+// The FE model against closed-form solutions of docs/method.md §4: simple shear of a layer, pure
 // bending (to round-off), homogeneous biaxial states (reactions, confining pressure), and the
 // one-iteration convergence of Newton with the linear law.
 #include "cosmic/macro/biaxial_scenario.h"
@@ -31,7 +31,7 @@ NewtonResult solve_once(CosseratProblem& problem) {
 } // namespace
 
 TEST(MacroExact, ShearLayerStressFormula) {
-  // The reference number quoted in method.md.
+  // The reference number quoted in docs/method.md.
   const ShearLayerField field({1.0, 1.0, 0.5, 0.02}, 1.0, 0.01);
   EXPECT_NEAR(field.shear_stress(), 0.0108885, 5e-8);
   // The closed form satisfies its own boundary conditions.
@@ -49,7 +49,7 @@ TEST(MacroExact, ShearLayerStressFormula) {
 }
 
 TEST(MacroExact, ShearLayerFiniteElementSolution) {
-  // mu = 1, mu_c = 0.5, B = 0.02, h = 1, U = 0.01 (method.md); lambda = 1 plays no role.
+  // mu = 1, mu_c = 0.5, B = 0.02, h = 1, U = 0.01 (docs/method.md); lambda = 1 plays no role.
   // The exact u, phi are imposed on all four sides of a 0.25 x 1 strip. The boundary layer
   // of phi has width 1/w = 0.12. On 2 x 16 and 2 x 32 Q2/Q1 cells: the errors fall at the
   // expected rate (>= 1.9 in L2 for both fields), and on the finer mesh the relative L2 errors

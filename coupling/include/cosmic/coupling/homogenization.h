@@ -1,6 +1,6 @@
 #pragma once
 /// @file homogenization.h
-/// The homogenization operator of the seed paper (method.md section 3): average stress (61),
+/// The homogenization operator of the seed paper (docs/method.md section 3): average stress (61),
 /// couple stress (67)_2 and stress moment (67)_1 of REVs from the contact forces on their
 /// boundary particles, plus the internal (Love-Weber) form as a cross-check.
 ///

@@ -1,8 +1,8 @@
 #pragma once
 /// @file rev_material_point.h
-/// The REV as the material law of a macro material point (method.md section 5): a small
-/// particle ensemble cut from a relaxed packing, driven through its boundary particles by the
-/// Cosserat strain and curvature, answering with <T> (61), <m> (67)_2 and a tangent.
+/// The REV as the material law of a macro material point (docs/method.md sections 5 and 6): a
+/// small particle ensemble cut from a relaxed packing, driven through its boundary particles by
+/// the Cosserat strain and curvature, answering with <T> (61), <m> (67)_2 and a tangent.
 ///
 /// - Members: the grains whose centres lie within `radius` of the basis grain's centre in the
 ///   source state (REV_n: radius = n d / 2). Boundary particles: the members that touch a
@@ -11,23 +11,40 @@
 /// - Kinematics (total, from the source state): boundary particle p at X^p (its source centre
 ///   relative to the basis grain's) gets the displacement u^p = gamma X^p and the rotation
 ///   theta^p = kappa . X^p. gamma_ij = u_i,j + eps_ij3 phi is the non-symmetric strain, kappa_j
-///   = phi,j the curvature (method.md section 4). A rigid rotation changes neither, so driving
-///   with gamma and kappa alone is enough.
+///   = phi,j the curvature (docs/method.md section 4). A rigid rotation changes neither, so
+///   driving with gamma and kappa alone is enough.
 /// - Response: the reactions that hold the boundary particles are f^(i) (49) and mbar^(i) (51);
-///   <T>, <m> and V_R as the Homogenizer computes them (homogenization.h), after the interior
-///   relaxed to equilibrium. At zero drive the REV returns the source state's averages (the
-///   prestress of the packing).
+///   <T>, <m> and V_R as the Homogenizer computes them (homogenization.h), once the interior is
+///   in equilibrium. At zero drive the REV returns the source state's averages (the prestress
+///   of the packing).
+/// - Solvers of the interior equilibrium:
+///   - `newton` (default): static equilibrium by Newton with the exact contact stiffness
+///     (micro/static_equilibrium.h), from the committed state moved by the affine motion of the
+///     increment. Its result is used if Newton converges, the equilibrium is stable (the
+///     symmetric part of the free-grain stiffness is positive definite) and no grain moved more
+///     than `max_grain_move` mean diameters from the predictor. Otherwise it falls back to the
+///     damped dynamics below, and polishes their end state with Newton.
+///   - `dynamic`: the boundary particles move at constant speed over `ramp_steps` DEM steps,
+///     then the interior relaxes (viscous background damping) until the unbalanced force ratio
+///     is below `unbalanced_tolerance`.
+///   The response records the path taken.
 /// - History: evaluate() works on a trial copy of the committed state; commit() keeps it,
 ///   revert() drops it (a macro load step that converged / was cut back).
-/// - Tangent: forward differences of the six response components, each from the relaxed trial
-///   state: d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1,
-///   kappa2); the curvature step is the strain step over the mean grain diameter.
+/// - Tangent d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1,
+///   kappa2): at a Newton equilibrium, the consistent tangent by static condensation of the
+///   stiffness on the boundary kinematics, including the change of the boundary positions and
+///   of V_R (docs/method.md section 6); otherwise forward differences of the six components,
+///   each from a relaxed trial state (the curvature step is the strain step over the mean grain
+///   diameter).
 /// Conventions: cosmic/micro/conventions.h (T_kl: k force direction, l normal; compression
 /// negative; CCW positive). Units: SI per unit thickness.
 
 #include <Eigen/Core>
 #include <cosmic/coupling/homogenization.h>
+#include <cosmic/micro/dof_constraints.h>
 #include <cosmic/micro/sample.h>
+#include <cosmic/micro/static_contacts.h>
+#include <cosmic/micro/static_equilibrium.h>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -40,7 +57,24 @@ struct CosseratKinematics {
   Vec2 curvature{0, 0};                             ///< kappa_j = phi,j [1/m]
 };
 
+/// How the interior equilibrium is found (see the file comment).
+enum class RevSolver { newton, dynamic };
+
+/// Which path an evaluation took.
+enum class RevSolvePath {
+  newton,           ///< static Newton from the predictor
+  dynamic,          ///< damped dynamics (solver `dynamic`, or a fallback Newton could not polish)
+  dynamic_polished, ///< fallback: damped dynamics, then Newton from their end state
+};
+
+const char* to_string(RevSolvePath p);
+
 struct RevMaterialParameters {
+  RevSolver solver = RevSolver::newton;
+  micro::StaticSolverParameters newton; ///< Newton: tolerance, iterations, regularization
+  /// Newton: fall back to the dynamics if a grain moves farther than this from the predictor
+  /// [mean grain diameters; a rotation counts as its arc at the grain's equal-area radius], > 0
+  double max_grain_move = 0.25;
   int ramp_steps = 200;               ///< steps over which a kinematic increment is applied, >= 1
   double unbalanced_tolerance = 1e-6; ///< relaxed: unbalanced force ratio below this, > 0
   int check_interval = 50;            ///< steps between equilibrium checks, >= 1
@@ -61,9 +95,15 @@ struct RevMaterialResponse {
   /// [Pa, Pa m, N/m, N]; NaN unless requested.
   Eigen::Matrix<double, 6, 6> tangent =
       Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
-  std::int64_t steps = 0;            ///< DEM steps of this evaluation (tangent included)
-  double unbalanced_force_ratio = 0; ///< at the end of the relaxation of the trial state
-  bool converged = false;            ///< the trial state relaxed below the tolerance
+  std::int64_t steps = 0;                    ///< DEM steps of this evaluation (tangent included)
+  double unbalanced_force_ratio = 0;         ///< at the end of the relaxation of the trial state
+  bool converged = false;                    ///< the trial state relaxed below the tolerance
+  RevSolvePath path = RevSolvePath::dynamic; ///< how the equilibrium was found
+  bool fallback = false;                     ///< Newton was tried and the dynamics took over
+  int newton_iterations = 0;      ///< all Newton iterations of this evaluation (polish included)
+  int zero_modes = 0;             ///< regularized zero-stiffness dofs (rattlers) at the equilibrium
+  double newton_residual = 0;     ///< Newton's residual ratio at its end (docs/method.md section 6)
+  bool condensed_tangent = false; ///< the tangent is the condensed one (else finite differences)
 };
 
 class RevMaterialPoint {
@@ -95,7 +135,16 @@ private:
   /// Drives `s` (at kinematics `from`) to `to` and relaxes it; returns the steps taken.
   std::int64_t drive(micro::Sample& s, const CosseratKinematics& from, const CosseratKinematics& to,
                      double& unbalanced, bool& converged) const;
+  /// Newton for the kinematics `to` from the configuration q (in: predictor, out: iterate);
+  /// true if the result is usable (converged, stable, within max_grain_move).
+  bool newton(Eigen::VectorXd& q, const CosseratKinematics& to, micro::StaticEquilibrium& solver,
+              micro::StaticSolverReport& report) const;
+  /// The right-hand sides of the boundary constraints for the kinematics k.
+  Eigen::VectorXd constraint_values(const CosseratKinematics& k) const;
+  void apply(micro::Sample& s, const Eigen::VectorXd& q) const;
   RevResult average(const micro::Sample& s) const;
+  /// The condensed tangent at the converged state of `solver` (the trial state).
+  Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver) const;
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
 
   RevMaterialParameters params_;
@@ -108,6 +157,11 @@ private:
   double radius_ = 0;
   double mean_diameter_ = 0;
   RevMaterialResponse response_;
+  // The static solver's view of the REV: contact law at rest, boundary constraints and their
+  // derivatives d b / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
+  micro::StaticContacts contacts_;
+  micro::DofConstraints constraints_;
+  Eigen::MatrixXd constraint_rates_;
 };
 
 } // namespace cosmic::coupling

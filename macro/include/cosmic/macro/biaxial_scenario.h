@@ -1,7 +1,7 @@
 #pragma once
 /**
  * @file
- * The biaxial specimen (method.md §2, seed §6.2) as a continuum boundary-value problem.
+ * The biaxial specimen (docs/method.md §2, seed §6.2) as a continuum boundary-value problem.
  *
  * Boundary ids: 0 = left (x = x_min), 1 = right, 2 = bottom platen (y = y_min), 3 = top
  * platen. They are assigned geometrically after the mesh is built, for the generated

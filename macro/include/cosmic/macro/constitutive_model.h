@@ -3,7 +3,7 @@
  * @file
  * The constitutive interface of the macro (Cosserat) model.
  *
- * Conventions (method.md §1, §4), obeyed by every model:
+ * Conventions (docs/method.md §1, §4), obeyed by every model:
  * - strain gamma (2x2, not symmetric): gamma_ij = u_i,j + eps_ij3 phi, i.e.
  *   gamma_12 = u_1,2 + phi, gamma_21 = u_2,1 - phi;
  * - curvature kappa (2): kappa_j = phi,j;

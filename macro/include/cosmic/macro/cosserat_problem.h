@@ -5,8 +5,9 @@
  * (u1, u2, phi) on a parallel::distributed::Triangulation, PETSc matrices and vectors,
  * residual and tangent from a ConstitutiveModel, Newton-Raphson for one load step.
  *
- * Weak form (method.md §4): R_i = int (T : dgamma_i + m . dkappa_i) - int (b . du_i + c dphi_i)
- * - int_boundary (t . du_i + mbar dphi_i), with dgamma_i = grad du_i + eps dphi_i,
+ * Weak form (docs/method.md §4):
+ * R_i = int (T : dgamma_i + m . dkappa_i) - int (b . du_i + c dphi_i)
+ *       - int_boundary (t . du_i + mbar dphi_i), with dgamma_i = grad du_i + eps dphi_i,
  * dkappa_i = grad dphi_i. The load stepping lives in load_stepping.h.
  */
 #include "cosmic/macro/constitutive_model.h"

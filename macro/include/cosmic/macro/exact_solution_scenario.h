@@ -4,7 +4,7 @@
  * A verification problem on a rectangle: the exact field times the load factor t is imposed
  * on the whole boundary (all components), and the body force / couple that make it exact for
  * the linear law are applied. Used for the manufactured solution, the shear layer (exact u,
- * phi on the side faces, as method.md suggests) and pure bending.
+ * phi on the side faces, as docs/method.md suggests) and pure bending.
  */
 #include "cosmic/macro/exact_solutions.h"
 #include "cosmic/macro/scenario.h"

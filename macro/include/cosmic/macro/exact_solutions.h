@@ -1,7 +1,7 @@
 #pragma once
 /**
  * @file
- * Closed-form Cosserat fields for verification (method.md §4), with the body force and
+ * Closed-form Cosserat fields for verification (docs/method.md §4), with the body force and
  * body couple that make them exact for the linear law:
  *
  *   b_i = -[(lambda + mu - mu_c) u_k,ki + (mu + mu_c) u_i,jj + 2 mu_c eps_ij phi,j],
@@ -39,7 +39,7 @@ public:
 };
 
 /// Simple shear of the layer 0 <= y <= h: u = (u(y), 0), phi(y), u(0) = phi(0) = phi(h) = 0,
-/// u(h) = U (method.md §4; lambda plays no role).
+/// u(h) = U (docs/method.md §4; lambda plays no role).
 class ShearLayerField : public ExactField {
 public:
   ShearLayerField(const CosseratElasticConstants& law, double h, double U);

@@ -1,7 +1,7 @@
 #pragma once
 /**
  * @file
- * Linear isotropic Cosserat (micropolar) elasticity, plane strain (method.md §4):
+ * Linear isotropic Cosserat (micropolar) elasticity, plane strain (docs/method.md §4):
  *
  *   T = lambda tr(gamma) I + (mu + mu_c) gamma + (mu - mu_c) gamma^T,    m = B kappa,
  *

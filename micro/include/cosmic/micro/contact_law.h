@@ -1,7 +1,7 @@
 #pragma once
 /// @file contact_law.h
-/// Contact laws of the polygon DEM (method.md section 2). Parameters (what a user sets) are kept
-/// apart from the computation (what the force loop calls), MercuryDPM-style.
+/// Contact laws of the polygon DEM (docs/method.md section 2). Parameters (what a user sets) are
+/// kept apart from the computation (what the force loop calls), MercuryDPM-style.
 ///
 /// Normal law (Tillemans & Herrmann 1995): |f_n| = E A / l_c along the chord normal, at the
 /// overlap centroid, plus a viscous part -c v_n; the total normal force is never attractive.
@@ -19,7 +19,7 @@ namespace cosmic::micro {
 
 /// Definition of the characteristic length l_c in E A / l_c (sources differ by a factor ~2).
 enum class CharacteristicLength {
-  harmonic_diameter, ///< l_c = 4 r_i r_j / (r_i + r_j): 2r for equal grains (method.md default)
+  harmonic_diameter, ///< l_c = 4 r_i r_j / (r_i + r_j): 2r for equal grains (default)
   harmonic_radius    ///< l_c = 2 r_i r_j / (r_i + r_j): r for equal grains
 };
 

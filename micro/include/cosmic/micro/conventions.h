@@ -1,6 +1,6 @@
 #pragma once
 /// @file conventions.h
-/// Conventions obeyed everywhere in cosmic (see also docs/conventions.md).
+/// Conventions obeyed everywhere in cosmic (stated in prose in docs/method.md section 1).
 ///
 /// - Plane problems, out-of-plane axis e3. The scalar 2D cross product is a x b = a1 b2 - a2 b1.
 ///   Rotations theta, phi, angular velocities and moments are scalars (their e3 component),

@@ -1,7 +1,7 @@
 #pragma once
 /// @file packing.h
 /// Initial grain geometry: a Voronoi tessellation of a rectangular box (a "particle composite",
-/// method.md section 2). The cells tile the box; each cell is one grain.
+/// docs/method.md section 2). The cells tile the box; each cell is one grain.
 ///
 /// Seeds: a triangular (hexagonal) lattice with spacing a that fills the box with about
 /// `target_grains` points, every seed displaced uniformly in a disk of radius

@@ -71,6 +71,9 @@ public:
   int add_grain(const std::vector<Vec2>& world_vertices, double density);
   void set_velocity(int g, const Vec2& v, double omega);
   void set_position(int g, const Vec2& x, double theta);
+  /// Every grain at rest: velocities and the higher derivatives of the integrator state zero
+  /// (prescribed motions too). For states found by a static solver.
+  void set_at_rest();
 
   // ---- kinematic control ----
   /// Grain g moves with velocity v and angular velocity omega, whatever the forces.
@@ -115,6 +118,10 @@ public:
   double area(int g) const { return area_[g]; }
   double radius(int g) const { return radius_[g]; } ///< equal-area radius
   double bounding_radius(int g) const { return bounding_radius_[g]; }
+  /// Body-frame vertices of grain g, about its centre: world vertex k = x_M + R(theta) b_k.
+  PolygonView body_polygon(int g) const {
+    return {body_.data() + offset_[g], offset_[g + 1] - offset_[g]};
+  }
   PolygonView world_polygon(int g) const {
     return {world_.data() + offset_[g], offset_[g + 1] - offset_[g]};
   }
@@ -126,7 +133,7 @@ public:
   /// Sum of E A^2 / (2 L l_c) over contacts: the exact spring energy of flat contacts.
   double elastic_energy() const;
   Diagnostics diagnostics() const;
-  /// 0.1 pi sqrt(m_min / E): the stability bound of the area law (method.md section 2).
+  /// 0.1 pi sqrt(m_min / E): the stability bound of the area law (docs/method.md section 2).
   double time_step_bound() const;
   double mean_equal_area_diameter() const;
   /// Grains, walls and contacts of the last force evaluation.

@@ -1,0 +1,92 @@
+#pragma once
+/// @file static_equilibrium.h
+/// Static equilibrium of a grain assembly under linear dof constraints, by Newton–Raphson with
+/// the exact contact Jacobian, and the sensitivities of the equilibrium to the constraints'
+/// right-hand sides: the condensed stiffness (docs/method.md section 6).
+///
+/// With q = Z z + N b (dof_constraints.h), r(q) the contact resultants (static_contacts.h) and
+/// K = -dr/dq the stiffness, equilibrium is Z^T r(q) = 0: no net generalized force on the
+/// masters. The constraint forces are then R = -r(q) (on a held grain: the force and moment that
+/// hold it). Newton: (S Z^T K Z S + mu) S^-1 dz = S Z^T r, a backtracking line search on |S Z^T r|.
+///
+/// Scaling: rotations enter as work-conjugate lengths, l theta against M / l, with l the
+/// `length` given (the mean grain diameter): the convergence test is on the largest of |F| and
+/// |M| / l over the masters, relative to the mean contact force. mu = regularization times the
+/// mean scaled diagonal of Z^T K Z: it gives grains without contacts (rattlers) and other zero
+/// stiffness modes a defined step without moving the equilibrium, which the residual alone
+/// decides; dofs whose scaled diagonal is below 1e-12 of the mean are counted as zero modes.
+///
+/// Stability: the symmetric part of S Z^T K Z S + mu I must be positive definite.
+///
+/// Sensitivities at the converged state: dq/db = N - Z (Z^T K Z)^-1 Z^T K N, dR/db = K dq/db.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <cosmic/micro/dof_constraints.h>
+#include <cosmic/micro/static_contacts.h>
+
+namespace cosmic::micro {
+
+struct StaticSolverParameters {
+  double tolerance = 1e-9;       ///< max(|F|, |M|/l) over masters / mean contact force, > 0
+  int max_iterations = 25;       ///< Newton iterations, >= 1
+  int max_halvings = 12;         ///< line-search halvings per iteration, >= 0
+  double regularization = 1e-10; ///< mu relative to the mean scaled diagonal, >= 0
+  /// Refuse (not converged) a state whose largest overlap exceeds this fraction of the smaller
+  /// grain's area, as Sample's blow-up check does.
+  double max_overlap_ratio = 0.2;
+};
+
+struct StaticSolverReport {
+  bool converged = false;
+  bool stable = false;        ///< symmetric part of the reduced stiffness positive definite
+  int iterations = 0;         ///< Newton iterations (Jacobian evaluations - 1)
+  int halvings = 0;           ///< line-search halvings, all iterations
+  int zero_modes = 0;         ///< master dofs with no stiffness of their own (rattlers)
+  double residual_ratio = 0;  ///< the convergence measure at the end
+  double min_pivot_ratio = 0; ///< smallest / largest pivot of the symmetric part's LDL^T
+};
+
+class StaticEquilibrium {
+public:
+  /// `contacts` and `constraints` (closed) must outlive the solver; `length` > 0 [m].
+  StaticEquilibrium(const StaticContacts& contacts, const DofConstraints& constraints,
+                    double length, const StaticSolverParameters& parameters = {});
+
+  /// Newton from the predictor q (projected on the constraints first) for right-hand sides b;
+  /// q is the last iterate on return. Afterwards state() is the contact state at q.
+  StaticSolverReport solve(Eigen::VectorXd& q, const Eigen::VectorXd& b);
+
+  /// After a converged solve: for p columns of db/dparameters (m x p), dq (n x p) and the
+  /// constraint forces' dR (n x p), from the factorization of the last state.
+  void sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd& dq, Eigen::MatrixXd& dR) const;
+
+  const StaticContactState& state() const { return state_; }
+  /// The constraint forces R = -r(q) at the last state.
+  Eigen::VectorXd constraint_forces() const { return -state_.resultant; }
+
+private:
+  double measure(const Eigen::VectorXd& rz) const;
+  void assemble();  ///< K, Kr (regularized), from state_
+  bool factorize(); ///< LU of Kr; false if singular
+
+  const StaticContacts& contacts_;
+  const DofConstraints& constraints_;
+  double length_;
+  StaticSolverParameters params_;
+  Eigen::VectorXd scale_; ///< per master: 1 (translation) or 1 / length (rotation)
+  StaticContactState state_;
+  Eigen::SparseMatrix<double> K_;
+  /// The scaled reduced stiffness S Z^T K Z S + mu I: dense up to dense_limit masters, else sparse.
+  static constexpr int dense_limit = 240;
+  bool sparse_ = false;
+  Eigen::MatrixXd Kr_;
+  Eigen::SparseMatrix<double> Kr_sparse_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> sparse_lu_;
+  int zero_modes_ = 0;
+};
+
+} // namespace cosmic::micro

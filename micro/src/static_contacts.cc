@@ -1,0 +1,126 @@
+#include <algorithm>
+#include <cmath>
+#include <cosmic/micro/overlap_derivatives.h>
+#include <cosmic/micro/static_contacts.h>
+#include <stdexcept>
+
+namespace cosmic::micro {
+
+StaticContacts::StaticContacts(const Sample& s) : law_(s.parameters().contact.normal) {
+  if (s.parameters().walls)
+    throw std::invalid_argument("StaticContacts: a sample with walls is not supported");
+  if (s.parameters().contact.tangential.enabled)
+    throw std::invalid_argument(
+        "StaticContacts: the tangential contact law has a history; only the normal law is static");
+  for (int g = 0; g < s.size(); ++g) {
+    const PolygonView b = s.body_polygon(g);
+    body_.insert(body_.end(), b.v, b.v + b.n);
+    offset_.push_back(static_cast<int>(body_.size()));
+    radius_.push_back(s.radius(g));
+    bounding_.push_back(s.bounding_radius(g));
+    area_.push_back(s.area(g));
+  }
+  world_.resize(body_.size());
+  order_.resize(radius_.size());
+}
+
+Eigen::VectorXd StaticContacts::configuration(const Sample& s) const {
+  if (s.size() != grains())
+    throw std::invalid_argument("StaticContacts::configuration: another sample");
+  Eigen::VectorXd q(dofs());
+  for (int g = 0; g < grains(); ++g) {
+    q(3 * g) = s.position(g).x();
+    q(3 * g + 1) = s.position(g).y();
+    q(3 * g + 2) = s.rotation(g);
+  }
+  return q;
+}
+
+namespace {
+
+/// d(a x b) for a, b with derivative rows da, db (2 x 6 each): a 1 x 6 row.
+Eigen::Matrix<double, 1, 6> d_cross(const Vec2& a, const Eigen::Matrix<double, 2, 6>& da,
+                                    const Vec2& b, const Eigen::Matrix<double, 2, 6>& db) {
+  return b.y() * da.row(0) - b.x() * da.row(1) + a.x() * db.row(1) - a.y() * db.row(0);
+}
+
+} // namespace
+
+void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
+                              StaticContactState& out) const {
+  const int n = grains();
+  for (int g = 0; g < n; ++g) {
+    const Vec2 x(q(3 * g), q(3 * g + 1));
+    const double c = std::cos(q(3 * g + 2)), s = std::sin(q(3 * g + 2));
+    for (int k = offset_[g]; k < offset_[g + 1]; ++k)
+      world_[k] = x + rotate(body_[k], c, s);
+  }
+  out.resultant.setZero(3 * n);
+  out.contacts.clear();
+  out.contact_count.assign(n, 0);
+  out.max_overlap_ratio = 0;
+  double sum_force = 0;
+  // Sweep along x over the bounding circles.
+  for (int g = 0; g < n; ++g)
+    order_[g] = g;
+  std::sort(order_.begin(), order_.end(), [&](int a, int b) {
+    const double la = q(3 * a) - bounding_[a], lb = q(3 * b) - bounding_[b];
+    return la != lb ? la < lb : a < b;
+  });
+  OverlapDerivatives ov;
+  for (int a = 0; a < n; ++a) {
+    const int ga = order_[a];
+    const double right = q(3 * ga) + bounding_[ga];
+    for (int b = a + 1; b < n; ++b) {
+      const int gb = order_[b];
+      if (q(3 * gb) - bounding_[gb] > right)
+        break;
+      const int i = std::min(ga, gb), j = std::max(ga, gb);
+      const Vec2 xi(q(3 * i), q(3 * i + 1)), xj(q(3 * j), q(3 * j + 1));
+      const double rr = bounding_[i] + bounding_[j];
+      if (!((xj - xi).squaredNorm() < rr * rr))
+        continue;
+      const PolygonView pi{world_.data() + offset_[i], offset_[i + 1] - offset_[i]};
+      const PolygonView pj{world_.data() + offset_[j], offset_[j + 1] - offset_[j]};
+      if (!convex_overlap_derivatives(pi, xi, pj, xj, ov))
+        continue;
+      StaticContact ct;
+      ct.i = i;
+      ct.j = j;
+      ct.point = ov.value.centroid;
+      ct.normal = ov.value.normal;
+      ct.area = ov.value.area;
+      const double k = law_.stiffness / law_.characteristic_length(radius_[i], radius_[j]);
+      ct.force = k * ct.area * ct.normal;
+      const Vec2 li = ct.point - xi, lj = ct.point - xj;
+      const double mj = cross(lj, ct.force), mi = -cross(li, ct.force);
+      out.resultant.segment<2>(3 * i) -= ct.force;
+      out.resultant(3 * i + 2) += mi;
+      out.resultant.segment<2>(3 * j) += ct.force;
+      out.resultant(3 * j + 2) += mj;
+      ++out.contact_count[i];
+      ++out.contact_count[j];
+      sum_force += ct.force.norm();
+      out.max_overlap_ratio =
+          std::max(out.max_overlap_ratio, ct.area / std::min(area_[i], area_[j]));
+      if (jacobian) {
+        const Eigen::Matrix<double, 2, 6> df = k * (ct.normal * ov.area + ct.area * ov.normal);
+        Eigen::Matrix<double, 2, 6> dli = ov.centroid, dlj = ov.centroid;
+        dli(0, 0) -= 1.0;
+        dli(1, 1) -= 1.0;
+        dlj(0, 3) -= 1.0;
+        dlj(1, 4) -= 1.0;
+        ct.block.row(0) = -df.row(0);
+        ct.block.row(1) = -df.row(1);
+        ct.block.row(2) = -d_cross(li, dli, ct.force, df);
+        ct.block.row(3) = df.row(0);
+        ct.block.row(4) = df.row(1);
+        ct.block.row(5) = d_cross(lj, dlj, ct.force, df);
+      }
+      out.contacts.push_back(ct);
+    }
+  }
+  out.mean_contact_force = out.contacts.empty() ? 0.0 : sum_force / out.contacts.size();
+}
+
+} // namespace cosmic::micro

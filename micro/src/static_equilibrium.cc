@@ -1,0 +1,184 @@
+#include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <cosmic/micro/static_equilibrium.h>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace cosmic::micro {
+
+namespace {
+
+void check(bool ok, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument("StaticEquilibrium: " + what);
+}
+
+} // namespace
+
+StaticEquilibrium::StaticEquilibrium(const StaticContacts& contacts,
+                                     const DofConstraints& constraints, double length,
+                                     const StaticSolverParameters& parameters)
+    : contacts_(contacts), constraints_(constraints), length_(length), params_(parameters) {
+  check(constraints.closed(), "the constraints are not closed");
+  check(constraints.dofs() == contacts.dofs(), "constraints and contacts differ in their dofs");
+  check(length > 0.0, "the length scale must be > 0");
+  check(params_.tolerance > 0.0, "tolerance must be > 0");
+  check(params_.max_iterations >= 1, "max_iterations must be >= 1");
+  check(params_.max_halvings >= 0, "max_halvings must be >= 0");
+  check(params_.regularization >= 0.0, "regularization must be >= 0");
+  check(params_.max_overlap_ratio > 0.0, "max_overlap_ratio must be > 0");
+  const auto& m = constraints.masters();
+  scale_.resize(static_cast<Eigen::Index>(m.size()));
+  for (std::size_t k = 0; k < m.size(); ++k)
+    scale_(static_cast<Eigen::Index>(k)) = m[k] % 3 == 2 ? 1.0 / length : 1.0;
+  sparse_ = static_cast<int>(m.size()) > dense_limit;
+}
+
+double StaticEquilibrium::measure(const Eigen::VectorXd& rz) const {
+  const double worst = rz.size() > 0 ? rz.cwiseProduct(scale_).cwiseAbs().maxCoeff() : 0.0;
+  if (worst == 0.0)
+    return 0.0;
+  return state_.mean_contact_force > 0.0 ? worst / state_.mean_contact_force
+                                         : std::numeric_limits<double>::infinity();
+}
+
+void StaticEquilibrium::assemble() {
+  const int n = contacts_.dofs();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(36 * state_.contacts.size());
+  for (const StaticContact& c : state_.contacts) {
+    const int base[2] = {3 * c.i, 3 * c.j};
+    for (int a = 0; a < 6; ++a)
+      for (int b = 0; b < 6; ++b)
+        t.emplace_back(base[a / 3] + a % 3, base[b / 3] + b % 3, -c.block(a, b)); // K = -dr/dq
+  }
+  K_.resize(n, n);
+  K_.setFromTriplets(t.begin(), t.end());
+  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
+  Eigen::SparseMatrix<double> Kr = Z.transpose() * K_ * Z;
+  // Scaled: S Kr S with S = diag(scale_), rotations as lengths (see the header).
+  Kr = scale_.asDiagonal() * Kr * scale_.asDiagonal();
+  const Eigen::Index nm = Kr.rows();
+  double mean = 0;
+  for (Eigen::Index k = 0; k < nm; ++k)
+    mean += Kr.coeff(k, k);
+  mean = nm > 0 ? mean / static_cast<double>(nm) : 0.0;
+  zero_modes_ = 0;
+  const double mu = params_.regularization * (mean > 0.0 ? mean : 1.0);
+  for (Eigen::Index k = 0; k < nm; ++k) {
+    zero_modes_ += !(std::abs(Kr.coeff(k, k)) > 1e-12 * std::abs(mean));
+    Kr.coeffRef(k, k) += mu;
+  }
+  if (sparse_)
+    Kr_sparse_ = Kr;
+  else
+    Kr_ = Eigen::MatrixXd(Kr);
+}
+
+bool StaticEquilibrium::factorize() {
+  if (sparse_) {
+    Kr_sparse_.makeCompressed();
+    sparse_lu_.compute(Kr_sparse_);
+    return sparse_lu_.info() == Eigen::Success;
+  }
+  lu_.compute(Kr_);
+  const Eigen::VectorXd d = lu_.matrixLU().diagonal().cwiseAbs();
+  return d.size() == 0 || (d.minCoeff() > 1e-15 * d.maxCoeff() && std::isfinite(d.sum()));
+}
+
+StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::VectorXd& b) {
+  check(q.size() == contacts_.dofs(), "the configuration has the wrong size");
+  check(b.size() == constraints_.equations(), "the right-hand side has the wrong size");
+  StaticSolverReport rep;
+  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
+  Eigen::VectorXd z = constraints_.masters_of(q);
+  q = constraints_.expand(z, b);
+  contacts_.evaluate(q, true, state_);
+  Eigen::VectorXd rz = Z.transpose() * state_.resultant;
+  double meas = measure(rz);
+  StaticContactState trial;
+  const auto overlap_ok = [&](const StaticContactState& s) {
+    return s.max_overlap_ratio <= params_.max_overlap_ratio;
+  };
+  bool failed = !overlap_ok(state_) || !std::isfinite(meas);
+  while (!failed) {
+    if (meas <= params_.tolerance) {
+      rep.converged = true;
+      break;
+    }
+    if (rep.iterations == params_.max_iterations)
+      break;
+    assemble();
+    if (!factorize())
+      break;
+    const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
+    const Eigen::VectorXd dz =
+        scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int h = 0; h <= params_.max_halvings; ++h) {
+      const Eigen::VectorXd zt = z + alpha * dz;
+      const Eigen::VectorXd qt = constraints_.expand(zt, b);
+      contacts_.evaluate(qt, true, trial);
+      const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
+      std::swap(state_, trial); // measure() reads state_'s mean contact force
+      const double mt = measure(rt);
+      if (overlap_ok(state_) && mt <= (1.0 - 1e-4 * alpha) * meas) {
+        z = zt;
+        q = qt;
+        rz = rt;
+        meas = mt;
+        accepted = true;
+        break;
+      }
+      std::swap(state_, trial);
+      alpha *= 0.5;
+      ++rep.halvings;
+    }
+    ++rep.iterations;
+    if (!accepted)
+      break;
+  }
+  rep.residual_ratio = meas;
+  if (!rep.converged)
+    return rep;
+  // The stiffness of the converged state: stability and, later, the sensitivities.
+  assemble();
+  rep.zero_modes = zero_modes_;
+  if (!factorize())
+    return rep;
+  if (sparse_) {
+    Eigen::SparseMatrix<double> S = Kr_sparse_;
+    S = 0.5 * (S + Eigen::SparseMatrix<double>(S.transpose()));
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(S);
+    if (ldlt.info() == Eigen::Success) {
+      const Eigen::VectorXd d = ldlt.vectorD();
+      rep.min_pivot_ratio = d.size() ? d.minCoeff() / d.cwiseAbs().maxCoeff() : 1.0;
+    } else {
+      rep.min_pivot_ratio = -1.0;
+    }
+  } else {
+    const Eigen::MatrixXd S = 0.5 * (Kr_ + Kr_.transpose());
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
+    const Eigen::VectorXd d = ldlt.vectorD();
+    rep.min_pivot_ratio = d.size() ? d.minCoeff() / d.cwiseAbs().maxCoeff() : 1.0;
+  }
+  rep.stable = rep.min_pivot_ratio > 0.0;
+  return rep;
+}
+
+void StaticEquilibrium::sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd& dq,
+                                      Eigen::MatrixXd& dR) const {
+  check(db.rows() == constraints_.equations(), "db has the wrong number of rows");
+  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
+  const Eigen::MatrixXd particular = constraints_.N() * db;
+  const Eigen::MatrixXd rhs = scale_.asDiagonal() * (Z.transpose() * (K_ * particular));
+  const Eigen::MatrixXd dz = scale_.asDiagonal() * (sparse_ ? Eigen::MatrixXd(sparse_lu_.solve(rhs))
+                                                            : Eigen::MatrixXd(lu_.solve(rhs)));
+  dq = particular - Z * dz;
+  dR = K_ * dq;
+}
+
+} // namespace cosmic::micro
