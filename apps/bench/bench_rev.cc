@@ -6,7 +6,9 @@
 // default: output/dem_biaxial/snapshots/snapshot_0008.bin (eps22 = -2 % of the default run).
 // As in rev_study, the basis particles and memberships come from snapshot_0000.bin of the same
 // folder (the reference state) when it exists, else from the snapshot itself.
+#include <algorithm>
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <cmath>
 #include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/homogenization.h>
@@ -17,6 +19,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 using namespace cosmic;
 
@@ -115,8 +118,8 @@ BENCHMARK(BM_BuildRevSet)->Unit(benchmark::kMillisecond);
 
 // The REV material point (rev_material_point.h): an REV_5 cut from a 200-grain packing relaxed
 // under the confining pressure, driven by an increment of 1e-4 in gamma22 from the committed
-// state and relaxed to an unbalanced force ratio of 1e-6; arg 1: with the tangent (six more
-// relaxations).
+// state; arg 1: with the tangent (condensed for newton; six more relaxations for dynamic, each
+// to an unbalanced force ratio of 1e-6).
 const micro::Sample& small_relaxed_packing() {
   static const micro::Sample sample = [] {
     micro::BiaxialParameters p;
@@ -129,22 +132,139 @@ const micro::Sample& small_relaxed_packing() {
   return sample;
 }
 
-void BM_RevMaterialPoint(benchmark::State& state) {
+void rev_material_point(benchmark::State& state, coupling::RevSolver solver) {
   const micro::Sample& s = small_relaxed_packing();
   const int basis = micro::central_grain(s);
-  coupling::RevMaterialPoint point(s, basis, 2.5 * s.mean_equal_area_diameter());
+  coupling::RevMaterialParameters params;
+  params.solver = solver;
+  coupling::RevMaterialPoint point(s, basis, 2.5 * s.mean_equal_area_diameter(), params);
   coupling::CosseratKinematics k;
   k.strain(1, 1) = -1e-4;
-  std::int64_t steps = 0;
+  std::int64_t steps = 0, iterations = 0;
   for (auto _ : state) {
     const auto& r = point.evaluate(k, state.range(0) != 0);
     steps += r.steps;
+    iterations += r.newton_iterations;
     benchmark::DoNotOptimize(r.average.stress.data());
   }
   state.counters["members"] = point.members();
   state.counters["dem_steps"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
+  state.counters["newton_its"] =
+      benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kAvgIterations);
 }
+
+// The default solver (newton); arg 1: with the tangent.
+void BM_RevMaterialPoint(benchmark::State& state) {
+  rev_material_point(state, coupling::RevSolver::newton);
+}
+// The damped dynamics (solver dynamic), for the ratio.
+void BM_RevMaterialPointDynamic(benchmark::State& state) {
+  rev_material_point(state, coupling::RevSolver::dynamic);
+}
+BENCHMARK(BM_RevMaterialPointDynamic)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RevMaterialPoint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A larger packing for REV_19 (about 300 members): 1200 grains.
+const micro::Sample& large_relaxed_packing() {
+  static const micro::Sample sample = [] {
+    micro::BiaxialParameters p;
+    p.grains = 1200;
+    p.width = 0.04 * std::sqrt(1200 / 2500.0);
+    p.threads = 2;
+    p.consolidation_unbalanced_force = 2e-4;
+    micro::Sample s = micro::relaxed_specimen(p, 2000);
+    s.parameters().threads = 1;
+    return s;
+  }();
+  return sample;
+}
+
+// A loading path of committed increments with the tangent, as FE2 asks of a material point:
+// 200 increments of dgamma22 = -1.5e-4 (to -3 %), dgamma11 = +0.6e-4, dgamma12 = +0.15e-4,
+// dgamma21 = -0.05e-4, dkappa = c (2, -1) 1e-5 / d. Args: the REV size n (REV_n) and the
+// curvature factor c: 1 is the biaxial-like path; 500 turns the boundary grains by up to
+// 0.01 rad per increment, which breaks the interlocking of REV_5 (a peak near
+// gamma22 = -1 %, rearrangements, fallbacks to the dynamics). Counters: the
+// cost per evaluation (median, mean, max), Newton iterations per evaluation, the share of
+// evaluations that fell back to the dynamics, DEM steps per evaluation. With
+// COSMIC_BENCH_PATH_CSV=file the path (strain, stress, path taken, cost) is written there.
+void BM_RevLoadingPath(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double curvature = static_cast<double>(state.range(1));
+  const micro::Sample& s = n <= 5 ? small_relaxed_packing() : large_relaxed_packing();
+  const int basis = micro::central_grain(s);
+  const double d = s.mean_equal_area_diameter();
+  const int increments = 200;
+  std::vector<double> cost;
+  double iterations = 0, fallbacks = 0, steps = 0;
+  int members = 0;
+  for (auto _ : state) {
+    coupling::RevMaterialPoint point(s, basis, 0.5 * n * d);
+    members = point.members();
+    coupling::CosseratKinematics k;
+    const char* csv_path = std::getenv("COSMIC_BENCH_PATH_CSV");
+    std::FILE* csv = csv_path ? std::fopen(csv_path, "w") : nullptr;
+    if (csv)
+      std::fprintf(csv, "increment,gamma11,gamma22,T11,T22,T12,T21,m1,m2,path,newton_iterations,"
+                        "dem_steps,ms,max_overlap_ratio\n");
+    for (int i = 1; i <= increments; ++i) {
+      k.strain(1, 1) -= 1.5e-4;
+      k.strain(0, 0) += 0.6e-4;
+      k.strain(0, 1) += 0.15e-4;
+      k.strain(1, 0) -= 0.05e-4;
+      k.curvature += curvature * micro::Vec2(2e-5, -1e-5) / d;
+      const auto t0 = std::chrono::steady_clock::now();
+      const coupling::RevMaterialResponse* rp = nullptr;
+      try {
+        rp = &point.evaluate(k, true);
+      } catch (const std::exception& e) {
+        state.SkipWithError((std::string("increment ") + std::to_string(i) + ": " + e.what()).c_str());
+        break;
+      }
+      const auto& r = *rp;
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      cost.push_back(ms);
+      iterations += r.newton_iterations;
+      fallbacks += r.fallback;
+      steps += static_cast<double>(r.steps);
+      if (csv) {
+        const auto& a = r.average;
+        std::fprintf(csv, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d,%lld,%.4f,%.4g\n", i,
+                     k.strain(0, 0), k.strain(1, 1), a.stress(0, 0), a.stress(1, 1),
+                     a.stress(0, 1), a.stress(1, 0), a.couple_stress.x(), a.couple_stress.y(),
+                     coupling::to_string(r.path), r.newton_iterations,
+                     static_cast<long long>(r.steps), ms,
+                     point.trial_state().diagnostics().max_overlap_ratio);
+        std::fflush(csv);
+      }
+      point.commit();
+    }
+    if (csv)
+      std::fclose(csv);
+  }
+  if (cost.empty())
+    return;
+  std::vector<double> sorted = cost;
+  std::sort(sorted.begin(), sorted.end());
+  const double evaluations = static_cast<double>(cost.size());
+  double sum = 0;
+  for (double c : cost)
+    sum += c;
+  state.counters["members"] = members;
+  state.counters["median_ms"] = sorted[sorted.size() / 2];
+  state.counters["mean_ms"] = sum / evaluations;
+  state.counters["max_ms"] = sorted.back();
+  state.counters["newton_its"] = iterations / evaluations;
+  state.counters["fallback_share"] = fallbacks / evaluations;
+  state.counters["dem_steps"] = steps / evaluations;
+}
+BENCHMARK(BM_RevLoadingPath)
+    ->Args({5, 1})
+    ->Args({5, 500})
+    ->Args({19, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

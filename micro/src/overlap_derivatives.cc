@@ -6,11 +6,19 @@ namespace cosmic::micro {
 namespace {
 
 /// A forward-mode dual number: a value and its derivatives with respect to the six motion
-/// parameters w.
+/// parameters w. Trivial (no default initialization): the work arrays below are large.
 struct D {
-  double v = 0;
-  double g[6] = {0, 0, 0, 0, 0, 0};
+  double v;
+  double g[6];
 };
+
+inline D constant(double v) {
+  D r;
+  r.v = v;
+  for (double& x : r.g)
+    x = 0.0;
+  return r;
+}
 
 inline D operator+(const D& a, const D& b) {
   D r;
@@ -88,9 +96,7 @@ inline Vec2 value(const DVec& a) {
 
 /// The vertex x of a polygon with centre c whose motion parameters start at w[offset].
 DVec moving_point(const Vec2& x, const Vec2& c, int offset) {
-  DVec r;
-  r.x.v = x.x();
-  r.y.v = x.y();
+  DVec r{constant(x.x()), constant(x.y())};
   r.x.g[offset] = 1.0;
   r.y.g[offset + 1] = 1.0;
   r.x.g[offset + 2] = -(x.y() - c.y()); // e3 x (x - c)
@@ -175,8 +181,8 @@ bool convex_overlap_derivatives(PolygonView p, const Vec2& cp, PolygonView q, co
     return false;
   // Area and centroid about the first vertex; the crossings in order.
   const DVec o = cur[0].x;
-  D a2;
-  DVec c6;
+  D a2 = constant(0.0);
+  DVec c6{constant(0.0), constant(0.0)};
   int idx[max_vertices], nc = 0;
   for (int i = 0; i < n; ++i) {
     if (cur[i].crossing)
@@ -191,7 +197,7 @@ bool convex_overlap_derivatives(PolygonView p, const Vec2& cp, PolygonView q, co
   if (!(a2.v > 0.0))
     return false;
   const D area = 0.5 * a2;
-  const D inv3a2 = D{1.0} / (3.0 * a2);
+  const D inv3a2 = constant(1.0) / (3.0 * a2);
   const DVec centroid = o + inv3a2 * c6;
   // Chord and normal, oriented along the reference direction cq - cp.
   const DVec reference = moving_point(cq, cq, 3) - moving_point(cp, cp, 0);
@@ -220,14 +226,14 @@ bool convex_overlap_derivatives(PolygonView p, const Vec2& cp, PolygonView q, co
     v.chord_length = length.v;
     chord = length.v > 0.0;
     if (chord) {
-      const D inv = D{1.0} / length;
+      const D inv = constant(1.0) / length;
       normal = {-(inv * c.y), inv * c.x}; // e3 x chord / |chord|
       if (normal.x.v * reference.x.v + normal.y.v * reference.y.v < 0.0)
         normal = {-normal.x, -normal.y};
     }
   }
   if (!chord) { // one polygon inside the other, or a zero chord: the reference direction
-    const D inv = D{1.0} / sqrt(dot(reference, reference));
+    const D inv = constant(1.0) / sqrt(dot(reference, reference));
     normal = inv * reference;
     if (nc < 2) {
       v.chord_a = v.chord_b = value(centroid);

@@ -67,7 +67,8 @@ void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
     const double la = q(3 * a) - bounding_[a], lb = q(3 * b) - bounding_[b];
     return la != lb ? la < lb : a < b;
   });
-  OverlapDerivatives ov;
+  Overlap ov;
+  OverlapDerivatives dov;
   for (int a = 0; a < n; ++a) {
     const int ga = order_[a];
     const double right = q(3 * ga) + bounding_[ga];
@@ -82,14 +83,17 @@ void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
         continue;
       const PolygonView pi{world_.data() + offset_[i], offset_[i + 1] - offset_[i]};
       const PolygonView pj{world_.data() + offset_[j], offset_[j + 1] - offset_[j]};
-      if (!convex_overlap_derivatives(pi, xi, pj, xj, ov))
+      // The plain kernel gives the values (the same with or without the Jacobian) and settles
+      // the many pairs whose bounding circles overlap but whose polygons do not.
+      if (!convex_overlap(pi, pj, xj - xi, ov) ||
+          (jacobian && !convex_overlap_derivatives(pi, xi, pj, xj, dov)))
         continue;
       StaticContact ct;
       ct.i = i;
       ct.j = j;
-      ct.point = ov.value.centroid;
-      ct.normal = ov.value.normal;
-      ct.area = ov.value.area;
+      ct.point = ov.centroid;
+      ct.normal = ov.normal;
+      ct.area = ov.area;
       const double k = law_.stiffness / law_.characteristic_length(radius_[i], radius_[j]);
       ct.force = k * ct.area * ct.normal;
       const Vec2 li = ct.point - xi, lj = ct.point - xj;
@@ -104,8 +108,8 @@ void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
       out.max_overlap_ratio =
           std::max(out.max_overlap_ratio, ct.area / std::min(area_[i], area_[j]));
       if (jacobian) {
-        const Eigen::Matrix<double, 2, 6> df = k * (ct.normal * ov.area + ct.area * ov.normal);
-        Eigen::Matrix<double, 2, 6> dli = ov.centroid, dlj = ov.centroid;
+        const Eigen::Matrix<double, 2, 6> df = k * (ct.normal * dov.area + ct.area * dov.normal);
+        Eigen::Matrix<double, 2, 6> dli = dov.centroid, dlj = dov.centroid;
         dli(0, 0) -= 1.0;
         dli(1, 1) -= 1.0;
         dlj(0, 3) -= 1.0;

@@ -46,35 +46,46 @@ double StaticEquilibrium::measure(const Eigen::VectorXd& rz) const {
 
 void StaticEquilibrium::assemble() {
   const int n = contacts_.dofs();
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(36 * state_.contacts.size());
-  for (const StaticContact& c : state_.contacts) {
-    const int base[2] = {3 * c.i, 3 * c.j};
-    for (int a = 0; a < 6; ++a)
-      for (int b = 0; b < 6; ++b)
-        t.emplace_back(base[a / 3] + a % 3, base[b / 3] + b % 3, -c.block(a, b)); // K = -dr/dq
-  }
-  K_.resize(n, n);
-  K_.setFromTriplets(t.begin(), t.end());
   const Eigen::SparseMatrix<double>& Z = constraints_.Z();
-  Eigen::SparseMatrix<double> Kr = Z.transpose() * K_ * Z;
-  // Scaled: S Kr S with S = diag(scale_), rotations as lengths (see the header).
-  Kr = scale_.asDiagonal() * Kr * scale_.asDiagonal();
-  const Eigen::Index nm = Kr.rows();
-  double mean = 0;
-  for (Eigen::Index k = 0; k < nm; ++k)
-    mean += Kr.coeff(k, k);
-  mean = nm > 0 ? mean / static_cast<double>(nm) : 0.0;
-  zero_modes_ = 0;
-  const double mu = params_.regularization * (mean > 0.0 ? mean : 1.0);
-  for (Eigen::Index k = 0; k < nm; ++k) {
-    zero_modes_ += !(std::abs(Kr.coeff(k, k)) > 1e-12 * std::abs(mean));
-    Kr.coeffRef(k, k) += mu;
+  // Scaled (rotations as lengths, see the header) and regularized: mu on the diagonal.
+  const auto regularize = [&](auto& M) {
+    const Eigen::Index nm = M.rows();
+    double mean = 0;
+    for (Eigen::Index k = 0; k < nm; ++k)
+      mean += M.coeff(k, k);
+    mean = nm > 0 ? mean / static_cast<double>(nm) : 0.0;
+    zero_modes_ = 0;
+    const double mu = params_.regularization * (mean > 0.0 ? mean : 1.0);
+    for (Eigen::Index k = 0; k < nm; ++k) {
+      zero_modes_ += !(std::abs(M.coeff(k, k)) > 1e-12 * std::abs(mean));
+      M.coeffRef(k, k) += mu;
+    }
+  };
+  if (sparse_) {
+    std::vector<Eigen::Triplet<double>> t;
+    t.reserve(36 * state_.contacts.size());
+    for (const StaticContact& c : state_.contacts) {
+      const int base[2] = {3 * c.i, 3 * c.j};
+      for (int a = 0; a < 6; ++a)
+        for (int b = 0; b < 6; ++b)
+          t.emplace_back(base[a / 3] + a % 3, base[b / 3] + b % 3, -c.block(a, b)); // -dr/dq
+    }
+    K_.resize(n, n);
+    K_.setFromTriplets(t.begin(), t.end());
+    Kr_sparse_ = scale_.asDiagonal() * (Z.transpose() * K_ * Z) * scale_.asDiagonal();
+    regularize(Kr_sparse_);
+  } else {
+    K_dense_.setZero(n, n);
+    for (const StaticContact& c : state_.contacts) {
+      const int base[2] = {3 * c.i, 3 * c.j};
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+          K_dense_.block<3, 3>(base[a], base[b]) -= c.block.block<3, 3>(3 * a, 3 * b); // -dr/dq
+    }
+    const Eigen::MatrixXd KZ = K_dense_ * Z;
+    Kr_ = scale_.asDiagonal() * (Z.transpose() * KZ) * scale_.asDiagonal();
+    regularize(Kr_);
   }
-  if (sparse_)
-    Kr_sparse_ = Kr;
-  else
-    Kr_ = Eigen::MatrixXd(Kr);
 }
 
 bool StaticEquilibrium::factorize() {
@@ -174,11 +185,12 @@ void StaticEquilibrium::sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd
   check(db.rows() == constraints_.equations(), "db has the wrong number of rows");
   const Eigen::SparseMatrix<double>& Z = constraints_.Z();
   const Eigen::MatrixXd particular = constraints_.N() * db;
-  const Eigen::MatrixXd rhs = scale_.asDiagonal() * (Z.transpose() * (K_ * particular));
+  const Eigen::MatrixXd Kp = sparse_ ? Eigen::MatrixXd(K_ * particular) : K_dense_ * particular;
+  const Eigen::MatrixXd rhs = scale_.asDiagonal() * (Z.transpose() * Kp);
   const Eigen::MatrixXd dz = scale_.asDiagonal() * (sparse_ ? Eigen::MatrixXd(sparse_lu_.solve(rhs))
                                                             : Eigen::MatrixXd(lu_.solve(rhs)));
   dq = particular - Z * dz;
-  dR = K_ * dq;
+  dR = sparse_ ? Eigen::MatrixXd(K_ * dq) : Eigen::MatrixXd(K_dense_ * dq);
 }
 
 } // namespace cosmic::micro

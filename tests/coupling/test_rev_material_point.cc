@@ -219,7 +219,7 @@ double relative_difference(const coupling::RevResult& a, const coupling::RevResu
 CosseratKinematics mixed_increment(double d) {
   CosseratKinematics k;
   k.strain << 0.5e-4, 0.2e-4, -0.1e-4, -1e-4;
-  k.curvature = Vec2(0.01, -0.02) / d;
+  k.curvature = Vec2(1e-4, -2e-4) / d;
   return k;
 }
 
