@@ -219,7 +219,8 @@ void BM_RevLoadingPath(benchmark::State& state) {
       try {
         rp = &point.evaluate(k, true);
       } catch (const std::exception& e) {
-        state.SkipWithError((std::string("increment ") + std::to_string(i) + ": " + e.what()).c_str());
+        state.SkipWithError(
+            (std::string("increment ") + std::to_string(i) + ": " + e.what()).c_str());
         break;
       }
       const auto& r = *rp;
@@ -232,8 +233,8 @@ void BM_RevLoadingPath(benchmark::State& state) {
       if (csv) {
         const auto& a = r.average;
         std::fprintf(csv, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%s,%d,%lld,%.4f,%.4g\n", i,
-                     k.strain(0, 0), k.strain(1, 1), a.stress(0, 0), a.stress(1, 1),
-                     a.stress(0, 1), a.stress(1, 0), a.couple_stress.x(), a.couple_stress.y(),
+                     k.strain(0, 0), k.strain(1, 1), a.stress(0, 0), a.stress(1, 1), a.stress(0, 1),
+                     a.stress(1, 0), a.couple_stress.x(), a.couple_stress.y(),
                      coupling::to_string(r.path), r.newton_iterations,
                      static_cast<long long>(r.steps), ms,
                      point.trial_state().diagnostics().max_overlap_ratio);

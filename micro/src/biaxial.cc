@@ -212,6 +212,31 @@ Sample relaxed_specimen(const BiaxialParameters& p, int hold_steps) {
   return s;
 }
 
+Sample sample_from_snapshot(const BiaxialParameters& p, const ContactNetworkSnapshot& snap,
+                            bool walls) {
+  SampleParameters sp;
+  sp.contact = p.contact;
+  sp.integrator = p.integrator;
+  sp.threads = p.threads;
+  sp.walls = walls;
+  sp.max_overlap_ratio = p.max_overlap_ratio;
+  Sample s(sp);
+  const int n = static_cast<int>(snap.vertex_offset.size()) - 1;
+  for (int g = 0; g < n; ++g)
+    s.add_grain(std::vector<Vec2>(snap.vertices.begin() + snap.vertex_offset[g],
+                                  snap.vertices.begin() + snap.vertex_offset[g + 1]),
+                p.density);
+  const double bound = s.time_step_bound();
+  s.parameters().time_step = p.time_step > 0 ? p.time_step : p.time_step_fraction * bound;
+  s.parameters().skin = p.skin * s.mean_equal_area_diameter();
+  for (int w = 0; w < 4; ++w) {
+    s.walls().wall[w].coordinate = snap.wall_position[w];
+    s.walls().wall[w].control = WallControl::fixed;
+  }
+  s.evaluate_forces();
+  return s;
+}
+
 int central_grain(const Sample& s) {
   if (s.size() == 0)
     throw std::invalid_argument("central_grain: the sample has no grains");

@@ -56,3 +56,9 @@ add_test(NAME app.rev_study.tiny_run
                  --output ${work}/out_tiny_rev --overwrite)
 set_tests_properties(app.rev_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run
                      FIXTURES_SETUP rev_tiny_run PASS_REGULAR_EXPRESSION "REV_7 mean_members")
+
+# The condensed REV tangent against finite differences on REVs cut from the tiny run.
+add_test(NAME app.rev_tangent_check.tiny_run
+         COMMAND $<TARGET_FILE:rev_tangent_check> --input ${work}/out_tiny --snapshot 3 --size 3
+                 --count 2)
+set_tests_properties(app.rev_tangent_check.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run)

@@ -11,6 +11,7 @@
 /// T22 = -(F_bottom + F_top)/(2 W).
 
 #include <cosmic/micro/sample.h>
+#include <cosmic/micro/snapshot.h>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -115,6 +116,13 @@ private:
 /// `hold_steps` steps so that the grains settle further: a source state for REVs (the REV
 /// material point of coupling/, tests, benchmarks).
 Sample relaxed_specimen(const BiaxialParameters& p, int hold_steps = 2000);
+
+/// The grains of a biaxial snapshot (its world polygons, at rest) as a sample with the contact
+/// law, density, integrator and time step of `p`, and fixed walls where the snapshot had them
+/// if `walls`: a source state for REVs cut from a run. Grain g of the sample is grain g of the
+/// snapshot (its centre is the polygon's centroid, its rotation 0). Contacts are evaluated.
+Sample sample_from_snapshot(const BiaxialParameters& p, const ContactNetworkSnapshot& s,
+                            bool walls);
 
 /// The grain whose centre is nearest to the mean of all centres (the lowest id on ties).
 int central_grain(const Sample& s);
