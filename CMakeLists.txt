@@ -45,6 +45,7 @@ add_subdirectory(micro)
 add_subdirectory(coupling)
 if(COSMIC_WITH_DEALII)
   add_subdirectory(macro)
+  add_subdirectory(coupling/fe2)
 endif()
 add_subdirectory(apps)
 

@@ -137,7 +137,7 @@ bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2&
 
 void average_boundary_derivative(const BoundaryEntry* entry, const BoundaryEntry* d_entry, int nb,
                                  const AverageScratch& scratch, const RevResult& r, const Vec2& xc,
-                                 Eigen::Matrix2d& d_stress, Vec2& d_couple) {
+                                 Eigen::Matrix2d& d_stress, Vec2& d_couple, double* d_volume) {
   using micro::cross;
   double a2 = 0, da2 = 0;
   Vec2 dc6(0, 0);
@@ -162,6 +162,8 @@ void average_boundary_derivative(const BoundaryEntry* entry, const BoundaryEntry
   const double area = r.volume, rel = da2 / a2;
   d_stress = dT / area - r.stress * rel;
   d_couple = dm / area - r.couple_stress * rel;
+  if (d_volume)
+    *d_volume = 0.5 * da2;
 }
 
 } // namespace cosmic::coupling::detail

@@ -48,10 +48,11 @@ bool average_boundary(const BoundaryEntry* entry, int nb, int n_rim, const Vec2&
 /// d_entry[k] is the derivative of entry[k] (the same order as `entry`). The polygon order is
 /// that of the average_boundary call that produced `r` and `xc` from the same entries with the
 /// same `scratch`, and r must be ok. Exact: the linearization of the shoelace area and centroid
-/// and of the sums, at fixed polygon order.
+/// and of the sums, at fixed polygon order. `d_volume`, if given, receives dV_R.
 void average_boundary_derivative(const BoundaryEntry* entry, const BoundaryEntry* d_entry, int nb,
                                  const AverageScratch& scratch, const RevResult& r, const Vec2& xc,
-                                 Eigen::Matrix2d& d_stress, Vec2& d_couple);
+                                 Eigen::Matrix2d& d_stress, Vec2& d_couple,
+                                 double* d_volume = nullptr);
 
 /// Sets the quantities that would divide by V_R to NaN.
 void set_nan(RevResult& r);

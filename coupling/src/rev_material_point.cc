@@ -86,8 +86,10 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
     if (j_in && !i_in)
       is_boundary[j] = 1;
   }
+  on_boundary_.assign(committed_.size(), 0);
   for (int g = 0; g < source.size(); ++g)
     if (is_boundary[g]) {
+      on_boundary_[id[g]] = 1;
       boundary_.push_back(id[g]);
       boundary_ref_.push_back(source.position(g) - origin_);
       committed_.prescribe_motion(id[g], Vec2(0, 0), 0.0);
@@ -185,7 +187,25 @@ RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver) cons
     }
     Eigen::Matrix2d dT;
     Vec2 dm;
-    detail::average_boundary_derivative(entry.data(), d_entry.data(), nb, scratch, r, xc, dT, dm);
+    double dV;
+    detail::average_boundary_derivative(entry.data(), d_entry.data(), nb, scratch, r, xc, dT, dm,
+                                        &dV);
+    if (params_.stress == RevStressDefinition::rim_half) {
+      // d of -(1/2V) sum f_on_i (x_j - x_i) over the contacts between boundary particles.
+      const Eigen::Matrix2d corr = rim_correction(trial_, r.volume);
+      Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
+      for (const micro::StaticContact& ct : solver.state().contacts) {
+        if (!on_boundary_[ct.i] || !on_boundary_[ct.j])
+          continue;
+        Eigen::Matrix<double, 6, 1> dqij;
+        dqij << dq.block<3, 1>(3 * ct.i, c), dq.block<3, 1>(3 * ct.j, c);
+        const Vec2 df_j = ct.block.block<2, 6>(3, 0) * dqij; // d(force on j)
+        const Vec2 l = trial_.position(ct.j) - trial_.position(ct.i);
+        const Vec2 dl(dqij(3) - dqij(0), dqij(4) - dqij(1));
+        d += (-df_j) * l.transpose() + (-ct.force) * dl.transpose();
+      }
+      dT += -d / (2.0 * r.volume) - corr * (dV / r.volume);
+    }
     C.col(c) << dT(0, 0), dT(0, 1), dT(1, 0), dT(1, 1), dm.x(), dm.y();
   }
   return C;
@@ -237,10 +257,25 @@ RevResult RevMaterialPoint::average(const micro::Sample& s) const {
   detail::AverageScratch scratch;
   scratch.reserve(nb);
   Vec2 xc;
-  detail::average_boundary(entry.data(), nb, 0, origin_, radius_, scratch, out, xc);
+  if (detail::average_boundary(entry.data(), nb, 0, origin_, radius_, scratch, out, xc) &&
+      params_.stress == RevStressDefinition::rim_half)
+    out.stress += rim_correction(s, out.volume);
   out.love_weber_stress.setConstant(nan);
   out.residual_bound = nan;
   return out;
+}
+
+Eigen::Matrix2d RevMaterialPoint::rim_correction(const micro::Sample& s, double volume) const {
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  const auto& pairs = s.pairs();
+  const auto& res = s.pair_results();
+  for (std::size_t k = 0; k < pairs.size() && k < res.size(); ++k) {
+    const int i = pairs[k].i, j = pairs[k].j;
+    if (!(res[k].area > 0.0) || j < 0 || !on_boundary_[i] || !on_boundary_[j])
+      continue;
+    sum += (-res[k].force) * (s.position(j) - s.position(i)).transpose(); // f_on_i (x_j - x_i)
+  }
+  return -sum / (2.0 * volume);
 }
 
 Eigen::Matrix<double, 6, 1> RevMaterialPoint::components(const RevResult& r) {

@@ -101,7 +101,7 @@ void CosseratProblem::setup() {
         inputs_.position[first_point_[cell->active_cell_index()] + q] =
             fe_values.quadrature_point(q);
     }
-  model_.initialize(n_points);
+  model_.initialize(inputs_.position);
 
   pcout_ << "Mesh: " << tria_.n_global_active_cells() << " cells, " << dof_handler_.n_dofs()
          << " DoFs (Q" << fe_.base_element(0).degree << "^2 / Q" << fe_.base_element(1).degree

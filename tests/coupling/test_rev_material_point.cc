@@ -250,10 +250,14 @@ TEST(RevMaterialPointNewton, EqualsTheDampedDynamics) {
   }
 }
 
-TEST(RevMaterialPointNewton, CondensedTangentEqualsCentralDifferences) {
+namespace {
+
+void expect_condensed_tangent_equals_differences(coupling::RevStressDefinition definition) {
   const auto& p = test::relaxed_packing();
   const Rev5 r = rev5();
-  RevMaterialPoint point(p.sample, r.basis, r.radius);
+  coupling::RevMaterialParameters params;
+  params.stress = definition;
+  RevMaterialPoint point(p.sample, r.basis, r.radius, params);
   const CosseratKinematics k = mixed_increment(p.mean_diameter);
   point.evaluate(k);
   point.commit();
@@ -288,6 +292,35 @@ TEST(RevMaterialPointNewton, CondensedTangentEqualsCentralDifferences) {
         << "column " << c << "\ncondensed " << C.col(c).transpose() << "\ndifferences "
         << fd.transpose();
   }
+}
+
+} // namespace
+
+TEST(RevMaterialPointNewton, CondensedTangentEqualsCentralDifferences) {
+  expect_condensed_tangent_equals_differences(coupling::RevStressDefinition::boundary);
+}
+
+TEST(RevMaterialPointNewton, CondensedTangentOfTheRimHalfStressEqualsCentralDifferences) {
+  expect_condensed_tangent_equals_differences(coupling::RevStressDefinition::rim_half);
+}
+
+TEST(RevMaterialPointNewton, RimHalfStressRemovesTheVolumeBias) {
+  // The rim contacts counted half: the pressure of the REV moves from above the wall pressure
+  // towards it, and only <T> changes.
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  coupling::RevMaterialParameters rim;
+  rim.stress = coupling::RevStressDefinition::rim_half;
+  RevMaterialPoint seed(p.sample, r.basis, r.radius), half(p.sample, r.basis, r.radius, rim);
+  const auto a = seed.evaluate(CosseratKinematics{});
+  const auto b = half.evaluate(CosseratKinematics{});
+  const double pa = -a.average.stress.trace() / 2, pb = -b.average.stress.trace() / 2;
+  EXPECT_LT(pb, pa);
+  EXPECT_GT(pb, 0.5 * pa);
+  EXPECT_EQ(a.average.couple_stress, b.average.couple_stress);
+  EXPECT_EQ(a.average.volume, b.average.volume);
+  std::printf("REV_5 pressure at zero drive: boundary formula %.1f kPa, rim contacts half %.1f kPa\n",
+              pa / 1e3, pb / 1e3);
 }
 
 TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically) {

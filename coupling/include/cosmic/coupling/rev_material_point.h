@@ -69,12 +69,24 @@ enum class RevSolvePath {
 
 const char* to_string(RevSolvePath p);
 
+/// Which volume average <T> is (docs/method.md section 5.2).
+enum class RevStressDefinition {
+  /// (61): (1/V_R) sum_B f^(i) (x^(i) - x_R), V_R the polygon through the boundary centres.
+  boundary,
+  /// The same minus half the Love-Weber terms of the contacts between two boundary
+  /// particles, whose branch vectors run along the polygon and so lie half outside V_R: at
+  /// equilibrium, the internal form with those contacts counted half. Consistent with the
+  /// confining stress of the specimen (no V_R bias); the default of FE2.
+  rim_half,
+};
+
 struct RevMaterialParameters {
   RevSolver solver = RevSolver::newton;
   micro::StaticSolverParameters newton; ///< Newton: tolerance, iterations, regularization
   /// Newton: fall back to the dynamics if a grain moves farther than this from the predictor
   /// [mean grain diameters; a rotation counts as its arc at the grain's equal-area radius], > 0
   double max_grain_move = 0.25;
+  RevStressDefinition stress = RevStressDefinition::boundary;
   int ramp_steps = 200;               ///< steps over which a kinematic increment is applied, >= 1
   double unbalanced_tolerance = 1e-6; ///< relaxed: unbalanced force ratio below this, > 0
   int check_interval = 50;            ///< steps between equilibrium checks, >= 1
@@ -143,6 +155,9 @@ private:
   Eigen::VectorXd constraint_values(const CosseratKinematics& k) const;
   void apply(micro::Sample& s, const Eigen::VectorXd& q) const;
   RevResult average(const micro::Sample& s) const;
+  /// rim_half: the correction of <T> for the contacts between boundary particles, -(1/2V_R)
+  /// sum f_on_i (x_j - x_i).
+  Eigen::Matrix2d rim_correction(const micro::Sample& s, double volume) const;
   /// The condensed tangent at the converged state of `solver` (the trial state).
   Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver) const;
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
@@ -152,6 +167,7 @@ private:
   CosseratKinematics committed_kinematics_, trial_kinematics_;
   bool has_trial_ = false;
   std::vector<int> boundary_;      ///< REV-sample ids of the boundary particles
+  std::vector<char> on_boundary_;  ///< per REV grain: is a boundary particle
   std::vector<Vec2> boundary_ref_; ///< their X^p: source centre relative to the basis grain
   Vec2 origin_{0, 0};              ///< the basis grain's source centre (REV frame origin)
   double radius_ = 0;

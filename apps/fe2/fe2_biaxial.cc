@@ -1,0 +1,223 @@
+// fe2_biaxial: the biaxial specimen as a Cosserat continuum whose material law at every
+// quadrature point is an REV of the DEM specimen (FE2, docs/fe2.md).
+//   mpirun -np N fe2_biaxial [file.prm] [--overwrite]
+//
+// The DEM subsection holds the entries of dem_biaxial (the same names and meanings): the
+// consolidated specimen they describe is read from the dem_biaxial run in DEM/Output/Directory
+// when it exists there (and belongs to these parameters), else consolidated here once and
+// cached in <Output/Directory>/../fe2_source/. The macro specimen is the consolidated box;
+// its confining pressure is DEM/Loading/Confining pressure and the platens travel to
+// DEM/Loading/Final axial strain.
+//
+// Writes <Output/Directory>/response.csv (the dem_biaxial columns where they apply, plus the
+// Newton iterations, cutbacks and the REVs' cost), fe2.pvd + .pvtu/.vtu fields and
+// parameters.prm (as used).
+#include "../dem/biaxial_parameters.h"
+#include "../macro/app_common.h"
+#include "cosmic/macro/biaxial_scenario.h"
+#include "cosmic/macro/constitutive_model.h"
+#include "cosmic/macro/cosserat_problem.h"
+#include "cosmic/macro/field_output.h"
+#include "cosmic/macro/load_stepping.h"
+#include "cosmic/macro/output_files.h"
+#include "cosmic/macro/parameters.h"
+#include "fe2_response.h"
+
+#include <chrono>
+#include <cosmic/fe2/dem_rev_model.h>
+#include <cosmic/fe2/source_specimen.h>
+#include <deal.II/base/mpi.h>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+using namespace cosmic;
+using namespace cosmic::macro;
+
+namespace {
+
+/// `subsection Mesh` of the FE2 app: the mesh of the consolidated box and the platens.
+struct MeshParameters {
+  unsigned int cells_x = 8, cells_y = 16, refinements = 0;
+  bool rough_platens = false, fixed_platen_rotation = false;
+
+  static void declare(dealii::ParameterHandler& prm) {
+    namespace P = dealii::Patterns;
+    prm.enter_subsection("Mesh");
+    prm.declare_entry("Cells in x", "8", P::Integer(1, 100000), "Coarse cells across the width.");
+    prm.declare_entry("Cells in y", "16", P::Integer(1, 100000), "Coarse cells along the height.");
+    prm.declare_entry("Global refinements", "0", P::Integer(0, 8), "Uniform refinements.");
+    prm.declare_entry("Platens", "smooth", P::Selection("rough|smooth"),
+                      "smooth: u1 free on the platens, as the frictionless DEM platens; rough: "
+                      "u1 = 0.");
+    prm.declare_entry("Platen rotation", "free", P::Selection("free|fixed"),
+                      "free: no condition on phi on the platens; fixed: phi = 0.");
+    prm.leave_subsection();
+  }
+  void parse(dealii::ParameterHandler& prm) {
+    prm.enter_subsection("Mesh");
+    cells_x = prm.get_integer("Cells in x");
+    cells_y = prm.get_integer("Cells in y");
+    refinements = prm.get_integer("Global refinements");
+    rough_platens = prm.get("Platens") == "rough";
+    fixed_platen_rotation = prm.get("Platen rotation") == "fixed";
+    prm.leave_subsection();
+  }
+};
+
+void declare(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("DEM");
+  apps::declare_biaxial_parameters(prm);
+  prm.leave_subsection();
+  MeshParameters::declare(prm);
+  FiniteElementParameters::declare_parameters(prm);
+  NewtonParameters::declare_parameters(prm);
+  LinearSolverParameters::declare_parameters(prm);
+  LoadSteppingParameters::declare_parameters(prm);
+  OutputParameters::declare_parameters(prm);
+  ModelFactory::declare_parameters(prm);
+}
+
+std::string hms(double s) {
+  const long t = static_cast<long>(s + 0.5);
+  std::ostringstream os;
+  os << t / 3600 << ':' << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ':'
+     << std::setw(2) << t % 60;
+  return os.str();
+}
+
+int run(int argc, char** argv) {
+  const MPI_Comm comm = MPI_COMM_WORLD;
+  const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  const auto cl = apps::parse_command_line(argc, argv, "fe2_biaxial.prm");
+  dealii::ParameterHandler prm;
+  declare(prm);
+  if (cl.help) {
+    if (root)
+      prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+    return 0;
+  }
+  apps::read_parameter_file(prm, cl.parameter_file);
+
+  micro::BiaxialParameters dem;
+  micro::BiaxialRunOptions dem_run;
+  prm.enter_subsection("DEM");
+  try {
+    apps::parse_biaxial_parameters(prm, dem, dem_run);
+  } catch (const apps::InputError& e) {
+    throw apps::InputError("DEM/" + e.entry, std::string(e.what()).substr(
+                                                 std::string(e.what()).find("': ") + 3));
+  }
+  prm.leave_subsection();
+  MeshParameters mesh;
+  FiniteElementParameters fe;
+  NewtonParameters newton;
+  LinearSolverParameters solver;
+  LoadSteppingParameters steps;
+  OutputParameters output;
+  mesh.parse(prm);
+  fe.parse_parameters(prm);
+  newton.parse_parameters(prm);
+  solver.parse_parameters(prm);
+  steps.parse_parameters(prm);
+  output.parse_parameters(prm);
+  output.overwrite = output.overwrite || cl.overwrite;
+  auto model = ModelFactory::create(prm);
+
+  // The consolidated specimen: every rank reads or builds the same one (deterministic).
+  const std::filesystem::path out_dir(output.directory);
+  const std::string cache =
+      (out_dir.parent_path() / "fe2_source" /
+       ("consolidated_" + std::to_string(micro::fnv1a64(dem.fingerprint())) + ".bin"))
+          .string();
+  if (root)
+    std::cout << "Source specimen: " << dem.grains << " grains, p = " << dem.pressure
+              << " Pa ..." << std::flush;
+  const auto t_source = std::chrono::steady_clock::now();
+  fe2::SourceSpecimen source;
+  if (root) // one rank consolidates and caches; the others then read the cache
+    source = fe2::consolidated_specimen(dem, dem_run.output_directory, cache);
+  MPI_Barrier(comm);
+  if (!root)
+    source = fe2::consolidated_specimen(dem, dem_run.output_directory, cache);
+  const double box_w = source.box[1] - source.box[0], box_h = source.box[3] - source.box[2];
+  if (root)
+    std::cout << " from " << fe2::to_string(source.origin) << " (" << source.path << ", "
+              << hms(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_source)
+                         .count())
+              << "), box " << box_w << " m x " << box_h << " m\n";
+
+  BiaxialParameters specimen;
+  specimen.width = box_w;
+  specimen.height = box_h;
+  specimen.cells_x = mesh.cells_x;
+  specimen.cells_y = mesh.cells_y;
+  specimen.global_refinements = mesh.refinements;
+  specimen.rough_platens = mesh.rough_platens;
+  specimen.fixed_platen_rotation = mesh.fixed_platen_rotation;
+  specimen.confining_pressure = dem.pressure;
+  specimen.platen_displacement = -dem.final_strain * box_h;
+
+  auto* rev_model = dynamic_cast<fe2::DemRevModel*>(model.get());
+  if (rev_model)
+    rev_model->set_source(std::make_shared<const micro::Sample>(
+                              micro::sample_from_snapshot(dem, source.snapshot, true)),
+                          micro::Vec2(source.box[0], source.box[2]));
+
+  std::string error;
+  {
+    BiaxialScenario scenario(specimen);
+    CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
+                            specimen.global_refinements);
+    try {
+      // Mesh and REVs first (and checked), so bad input leaves the output folder alone.
+      problem.setup();
+      prepare_output_directory(output.directory, output.overwrite, comm);
+      if (root) {
+        std::ostringstream used;
+        prm.print_parameters(used, dealii::ParameterHandler::PRM);
+        write_file_atomically(out_dir / "parameters.prm", used.str());
+      }
+      const auto n_points = dealii::Utilities::MPI::sum(problem.point_inputs().size(), comm);
+      problem.pcout() << "Model '" << model->name() << "'"
+                      << (rev_model ? ", REV_" + std::to_string(rev_model->rev_size()) : "")
+                      << " at " << n_points << " quadrature points, " << steps.n_steps
+                      << " load steps to eps22 = " << -dem.final_strain << "\n";
+      FieldOutput fields(output.directory, "fe2");
+      Fe2Response response(problem, scenario, rev_model, dem.pressure);
+      const auto t0 = std::chrono::steady_clock::now();
+      run_load_path(problem, steps, true, [&](const LoadStepInfo& info) {
+        const Fe2Row row = response.record(info);
+        if (root)
+          write_file_atomically(out_dir / "response.csv", response.csv());
+        if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
+          fields.write(problem, info.step, info.load_factor);
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double left =
+            info.load_factor > 0 ? elapsed * (1 - info.load_factor) / info.load_factor : 0;
+        std::ostringstream line;
+        line << "step " << std::setw(4) << info.step << "  eps22 " << std::fixed
+             << std::setprecision(3) << 100 * row.eps22 << " %  T22 " << std::setprecision(1)
+             << row.T22 / 1e3 << " kPa  eps_v " << std::setprecision(3) << 100 * row.eps_v
+             << " %  Newton " << info.newton.iterations << "  cutbacks " << info.cutbacks
+             << "  REV fallbacks " << row.rev_fallbacks << "  elapsed " << hms(elapsed)
+             << "  left ~" << hms(left) << '\n';
+        problem.pcout() << line.str();
+      });
+      problem.print_timing_summary();
+      problem.pcout() << "Results in " << output.directory << "\n";
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (!error.empty())
+    throw std::runtime_error(error);
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  return apps::mpi_main("fe2_biaxial", argc, argv, run);
+}

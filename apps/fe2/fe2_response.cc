@@ -1,0 +1,83 @@
+#include "fe2_response.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/fe_values_extractors.h>
+#include <iomanip>
+#include <sstream>
+
+namespace cosmic::macro {
+
+Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& scenario,
+                         const fe2::DemRevModel* rev_model, double pressure)
+    : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
+  csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,newton_iterations,cutbacks,"
+         "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_dem_steps,rev_seconds,"
+         "rev_load_imbalance\n";
+}
+
+double Fe2Response::mean_boundary_displacement(dealii::types::boundary_id id,
+                                               unsigned int c) const {
+  const dealii::QGauss<1> quad(problem_.fe().degree + 1);
+  dealii::FEFaceValues<2> fv(problem_.mapping(), problem_.fe(), quad,
+                             dealii::update_values | dealii::update_JxW_values);
+  const dealii::FEValuesExtractors::Vector u(0);
+  std::vector<dealii::Tensor<1, 2>> values(quad.size());
+  double sum = 0, length = 0;
+  for (const auto& cell : problem_.dof_handler().active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary() && face->boundary_id() == id) {
+          fv.reinit(cell, face);
+          fv[u].get_function_values(problem_.solution(), values);
+          for (unsigned int q = 0; q < quad.size(); ++q) {
+            sum += values[q][c] * fv.JxW(q);
+            length += fv.JxW(q);
+          }
+        }
+  sum = dealii::Utilities::MPI::sum(sum, problem_.communicator());
+  length = dealii::Utilities::MPI::sum(length, problem_.communicator());
+  return length > 0 ? sum / length : 0.0;
+}
+
+Fe2Row Fe2Response::record(const LoadStepInfo& info) {
+  const MPI_Comm comm = problem_.communicator();
+  Fe2Row r;
+  const double W = scenario_.width(), H = scenario_.height();
+  r.eps11 = (mean_boundary_displacement(BiaxialScenario::right, 0) -
+             mean_boundary_displacement(BiaxialScenario::left, 0)) /
+            W;
+  r.eps22 = (mean_boundary_displacement(BiaxialScenario::top, 1) -
+             mean_boundary_displacement(BiaxialScenario::bottom, 1)) /
+            H;
+  r.eps_v = r.eps11 + r.eps22;
+  // T22 = platen force / platen length; the lateral faces carry the pressure (membrane).
+  r.T22 = problem_.boundary_reaction(BiaxialScenario::top, 1) / W;
+  r.T11 = -pressure_;
+  if (rev_model_) {
+    const fe2::RevStatistics& t = rev_model_->total_statistics();
+    using dealii::Utilities::MPI::max;
+    using dealii::Utilities::MPI::sum;
+    r.rev_evaluations = sum(t.evaluations - seen_.evaluations, comm);
+    r.rev_newton_iterations = sum(t.newton_iterations - seen_.newton_iterations, comm);
+    r.rev_fallbacks = sum(t.fallbacks - seen_.fallbacks, comm);
+    r.rev_dem_steps = static_cast<long long>(
+        sum(static_cast<double>(t.dem_steps - seen_.dem_steps), comm)); // exact below 2^53
+    const double mine = t.seconds - seen_.seconds;
+    r.rev_seconds = max(mine, comm);
+    const double mean = sum(mine, comm) / dealii::Utilities::MPI::n_mpi_processes(comm);
+    r.rev_imbalance = mean > 0 ? r.rev_seconds / mean : 1.0;
+    seen_ = t;
+  }
+  std::ostringstream row;
+  row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << r.eps11 << ','
+      << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ','
+      << info.newton.iterations << ',' << info.cutbacks << ',' << r.rev_evaluations << ','
+      << r.rev_newton_iterations << ',' << r.rev_fallbacks << ',' << r.rev_dem_steps << ','
+      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << '\n';
+  csv_ += row.str();
+  return r;
+}
+
+} // namespace cosmic::macro

@@ -1,0 +1,77 @@
+#pragma once
+/// @file dem_rev_model.h
+/// The FE² material law: one REV material point (coupling/rev_material_point.h) at every
+/// quadrature point of the rank, as a macro::ConstitutiveModel registered as "dem rev"
+/// (docs/fe2.md, docs/method.md sections 5 and 6).
+///
+/// - Source: the consolidated specimen (source_specimen.h), handed over with set_source()
+///   before the FE model's setup. A quadrature point at reference position X (macro frame)
+///   sits at X + offset in the specimen; its basis grain is the grain whose centre is nearest
+///   to it, its REV that of `REV size` n (radius n d / 2).
+/// - Kinematics: the macro strain gamma and curvature kappa of the point drive its REV
+///   (total, from the consolidated state); the REV answers with <T>, <m> and its tangent.
+/// - The points of a rank are evaluated in parallel with OpenMP (`Threads`, default 1: one per
+///   MPI rank). A blow-up, or an REV that reaches no equilibrium, is a ConstitutiveFailure
+///   naming the point: the load step is cut back. commit() / revert() reach every REV.
+
+#include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/macro/constitutive_model.h>
+#include <cosmic/micro/sample.h>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace cosmic::fe2 {
+
+/// What the REVs of a rank did in the last evaluation.
+struct RevStatistics {
+  std::size_t evaluations = 0;
+  std::size_t newton_iterations = 0;
+  std::size_t fallbacks = 0;      ///< Newton refused: damped dynamics
+  std::int64_t dem_steps = 0;     ///< of the dynamics (fallbacks, or solver dynamic)
+  double seconds = 0;             ///< wall time of the evaluation
+  double max_point_seconds = 0;   ///< the slowest point
+};
+
+class DemRevModel : public macro::ConstitutiveModel {
+public:
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm) override;
+
+  /// The consolidated specimen and the shift from the macro frame to its frame. Must be
+  /// called before initialize().
+  void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset);
+  /// Sets the parameters directly (tests and tools).
+  void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads);
+
+  /// Refuses: the REVs need the points' positions.
+  void initialize(std::size_t n_points) override;
+  void initialize(const std::vector<macro::Point<2>>& positions) override;
+  void evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) override;
+  void commit() override;
+  void revert() override;
+  std::string name() const override { return "dem rev"; }
+
+  std::size_t size() const { return points_.size(); }
+  const coupling::RevMaterialPoint& point(std::size_t q) const { return points_[q]; }
+  int basis_grain(std::size_t q) const { return basis_[q]; }
+  const coupling::RevMaterialResponse& response(std::size_t q) const { return responses_[q]; }
+  const RevStatistics& last_statistics() const { return statistics_; }
+  /// Sums over every evaluation so far (rejected attempts included); max_point_seconds is the
+  /// largest of any evaluation.
+  const RevStatistics& total_statistics() const { return totals_; }
+  int rev_size() const { return rev_size_; }
+
+private:
+  std::shared_ptr<const micro::Sample> source_;
+  micro::Vec2 offset_{0, 0};
+  int rev_size_ = 5;
+  int threads_ = 1;
+  coupling::RevMaterialParameters rev_;
+  std::vector<coupling::RevMaterialPoint> points_;
+  std::vector<int> basis_;
+  std::vector<coupling::RevMaterialResponse> responses_;
+  RevStatistics statistics_, totals_;
+};
+
+} // namespace cosmic::fe2

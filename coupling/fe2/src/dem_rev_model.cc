@@ -1,0 +1,225 @@
+#include <algorithm>
+#include <chrono>
+#include <cosmic/fe2/dem_rev_model.h>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::fe2 {
+
+namespace {
+
+constexpr const char* section = "Material model/Dem rev/";
+
+void check(bool ok, const std::string& entry, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument(std::string("input entry '") + section + entry + "': " + what);
+}
+
+/// d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2) into
+/// the tangent blocks of macro::ConstitutiveOutputs (constitutive_model.h).
+void store(const coupling::RevMaterialResponse& r, std::size_t q, macro::ConstitutiveOutputs& out) {
+  const auto& a = r.average;
+  const auto& C = r.tangent;
+  for (int i = 0; i < 2; ++i) {
+    out.couple_stress[q][i] = a.couple_stress(i);
+    for (int j = 0; j < 2; ++j) {
+      out.stress[q][i][j] = a.stress(i, j);
+      for (int k = 0; k < 2; ++k) {
+        out.dstress_dcurvature[q][i][j][k] = C(2 * i + j, 4 + k);
+        out.dcouple_dstrain[q][k][i][j] = C(4 + k, 2 * i + j);
+        for (int l = 0; l < 2; ++l)
+          out.dstress_dstrain[q][i][j][k][l] = C(2 * i + j, 2 * k + l);
+      }
+      out.dcouple_dcurvature[q][i][j] = C(4 + i, 4 + j);
+    }
+  }
+}
+
+} // namespace
+
+void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
+  namespace P = dealii::Patterns;
+  const coupling::RevMaterialParameters d;
+  prm.declare_entry("REV size", "5", P::Integer(),
+                    "REV_n at every quadrature point: the grains within n/2 mean diameters of the "
+                    "basis grain, the grain nearest to the point, >= 3.");
+  prm.declare_entry("Solver", "newton", P::Selection("newton|dynamic"),
+                    "Interior equilibrium of an REV: newton (static, exact stiffness, condensed "
+                    "tangent; falls back to the dynamics where it must) | dynamic (damped DEM, "
+                    "finite-difference tangent).");
+  prm.declare_entry("Newton tolerance", "1e-9", P::Double(),
+                    "Largest generalized force on a free grain over the mean contact force, > 0.");
+  prm.declare_entry("Newton max iterations", std::to_string(d.newton.max_iterations),
+                    P::Integer(), ">= 1.");
+  prm.declare_entry("Max grain move", "0.25", P::Double(),
+                    "Newton's result is refused (the dynamics take over) if a grain moved more "
+                    "than this from the predictor [mean grain diameters], > 0.");
+  prm.declare_entry("Relaxation tolerance", "1e-6", P::Double(),
+                    "The dynamics: unbalanced force ratio at which the interior is relaxed, > 0.");
+  prm.declare_entry("Stress definition", "rim half", P::Selection("rim half|boundary"),
+                    "<T> of an REV: rim half (the boundary formula with the contacts between two "
+                    "boundary particles counted half, free of the V_R bias, docs/method.md 5.2) | "
+                    "boundary (the seed's (61)).");
+  prm.declare_entry("Threads", "1", P::Integer(),
+                    "OpenMP threads per MPI rank for the REVs of the rank, >= 1.");
+}
+
+void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
+  coupling::RevMaterialParameters r;
+  const int n = prm.get_integer("REV size");
+  check(n >= 3, "REV size", "must be >= 3, got " + std::to_string(n));
+  r.solver = prm.get("Solver") == "dynamic" ? coupling::RevSolver::dynamic
+                                            : coupling::RevSolver::newton;
+  r.newton.tolerance = prm.get_double("Newton tolerance");
+  check(r.newton.tolerance > 0, "Newton tolerance", "must be > 0");
+  r.newton.max_iterations = prm.get_integer("Newton max iterations");
+  check(r.newton.max_iterations >= 1, "Newton max iterations", "must be >= 1");
+  r.max_grain_move = prm.get_double("Max grain move");
+  check(r.max_grain_move > 0, "Max grain move", "must be > 0");
+  r.unbalanced_tolerance = prm.get_double("Relaxation tolerance");
+  check(r.unbalanced_tolerance > 0, "Relaxation tolerance", "must be > 0");
+  r.stress = prm.get("Stress definition") == "boundary" ? coupling::RevStressDefinition::boundary
+                                                         : coupling::RevStressDefinition::rim_half;
+  const int threads = prm.get_integer("Threads");
+  check(threads >= 1, "Threads", "must be >= 1");
+  set_parameters(n, r, threads);
+}
+
+void DemRevModel::set_parameters(int rev_size, const coupling::RevMaterialParameters& rev,
+                                 int threads) {
+  rev_size_ = rev_size;
+  rev_ = rev;
+  threads_ = threads;
+}
+
+void DemRevModel::set_source(std::shared_ptr<const micro::Sample> specimen,
+                             const micro::Vec2& offset) {
+  source_ = std::move(specimen);
+  offset_ = offset;
+}
+
+void DemRevModel::initialize(std::size_t) {
+  throw std::logic_error("DemRevModel: initialize needs the positions of the points");
+}
+
+void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
+  if (!source_)
+    throw std::logic_error("DemRevModel: no source specimen (call set_source first)");
+  const micro::Sample& s = *source_;
+  const double radius = 0.5 * rev_size_ * s.mean_equal_area_diameter();
+  const std::size_t n = positions.size();
+  basis_.assign(n, -1);
+  for (std::size_t q = 0; q < n; ++q) {
+    const micro::Vec2 x = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
+    double best = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < s.size(); ++g) {
+      const double d2 = (s.position(g) - x).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        basis_[q] = g;
+      }
+    }
+  }
+  // One REV per point; the construction (membership, boundary, constraints) in parallel.
+  std::vector<std::unique_ptr<coupling::RevMaterialPoint>> made(n);
+  std::string error;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
+  for (std::size_t q = 0; q < n; ++q) {
+    try {
+      made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
+    } catch (const std::exception& e) {
+#pragma omp critical(dem_rev_error)
+      if (error.empty())
+        error = "REV at quadrature point " + std::to_string(q) + ": " + e.what();
+    }
+  }
+  if (!error.empty())
+    throw std::invalid_argument("DemRevModel: " + error);
+  points_.clear();
+  points_.reserve(n);
+  for (auto& p : made)
+    points_.push_back(std::move(*p));
+  responses_.assign(n, coupling::RevMaterialResponse{});
+}
+
+void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) {
+  const std::size_t n = points_.size();
+  if (in.size() != n)
+    throw std::logic_error("DemRevModel::evaluate: " + std::to_string(in.size()) +
+                           " inputs for " + std::to_string(n) + " points");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string failure;
+  double slowest = 0;
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest)
+  for (std::size_t q = 0; q < n; ++q) {
+    const auto tq = std::chrono::steady_clock::now();
+    coupling::CosseratKinematics k;
+    for (int i = 0; i < 2; ++i) {
+      k.curvature(i) = in.curvature[q][i];
+      for (int j = 0; j < 2; ++j)
+        k.strain(i, j) = in.strain[q][i][j];
+    }
+    std::string why;
+    try {
+      responses_[q] = points_[q].evaluate(k, true);
+      const auto& r = responses_[q];
+      if (!r.converged)
+        why = "no equilibrium (unbalanced force ratio " +
+              std::to_string(r.unbalanced_force_ratio) + ", path " + to_string(r.path) + ")";
+      else if (r.average.status != coupling::RevStatus::ok)
+        why = std::string("no averages (") + coupling::to_string(r.average.status) + ")";
+      else if (!r.tangent.allFinite())
+        why = "non-finite tangent";
+      else
+        store(r, q, out);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (!why.empty()) {
+      std::ostringstream os;
+      os << "REV at quadrature point " << q << " (" << in.position[q][0] << ", "
+         << in.position[q][1] << ") m, basis grain " << basis_[q] << ": " << why;
+#pragma omp critical(dem_rev_failure)
+      if (failure.empty())
+        failure = os.str();
+    }
+    slowest = std::max(
+        slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count());
+  }
+  statistics_ = RevStatistics{};
+  statistics_.evaluations = n;
+  for (const auto& r : responses_) {
+    statistics_.newton_iterations += r.newton_iterations;
+    statistics_.fallbacks += r.fallback;
+    statistics_.dem_steps += r.steps;
+  }
+  statistics_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  statistics_.max_point_seconds = slowest;
+  totals_.evaluations += statistics_.evaluations;
+  totals_.newton_iterations += statistics_.newton_iterations;
+  totals_.fallbacks += statistics_.fallbacks;
+  totals_.dem_steps += statistics_.dem_steps;
+  totals_.seconds += statistics_.seconds;
+  totals_.max_point_seconds = std::max(totals_.max_point_seconds, slowest);
+  if (!failure.empty())
+    throw macro::ConstitutiveFailure(failure);
+}
+
+void DemRevModel::commit() {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t q = 0; q < points_.size(); ++q)
+    points_[q].commit();
+}
+
+void DemRevModel::revert() {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t q = 0; q < points_.size(); ++q)
+    points_[q].revert();
+}
+
+COSMIC_REGISTER_CONSTITUTIVE_MODEL(DemRevModel, "dem rev",
+                                   "an REV of the DEM specimen at every quadrature point (FE2); "
+                                   "needs the source specimen from the FE2 app")
+
+} // namespace cosmic::fe2
