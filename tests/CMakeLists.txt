@@ -32,5 +32,6 @@ if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.tx
 endif()
 
 if(COSMIC_WITH_DEALII)
+  add_subdirectory(fe2)
   add_subdirectory(apps)
 endif()

@@ -47,8 +47,10 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "Interior equilibrium of an REV: newton (static, exact stiffness, condensed "
                     "tangent; falls back to the dynamics where it must) | dynamic (damped DEM, "
                     "finite-difference tangent).");
-  prm.declare_entry("Newton tolerance", "1e-9", P::Double(),
-                    "Largest generalized force on a free grain over the mean contact force, > 0.");
+  prm.declare_entry("Newton tolerance", "1e-11", P::Double(),
+                    "Largest generalized force on a free grain over the mean contact force, > 0. "
+                    "The REVs' round-off is the floor of the macro residual: keep it well below "
+                    "the macro Newton tolerance.");
   prm.declare_entry("Newton max iterations", std::to_string(d.newton.max_iterations),
                     P::Integer(), ">= 1.");
   prm.declare_entry("Max grain move", "0.25", P::Double(),

@@ -1,0 +1,48 @@
+# Tests of the FE2 adapter (coupling/fe2) and of the fe2_biaxial app.
+set(_fe2_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+add_executable(test_fe2 test_dem_rev_model.cc)
+target_link_libraries(test_fe2 PRIVATE cosmic::fe2 GTest::gtest_main cosmic::warnings)
+gtest_discover_tests(test_fe2 TEST_PREFIX fe2. DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "${_fe2_env}")
+
+# The small FE2 run on 1 and 2 ranks: confined first row, compressed later rows, 1 rank = 2.
+set(work ${CMAKE_CURRENT_BINARY_DIR})
+set(small ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_small.prm)
+find_program(COSMIC_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+add_test(NAME app.fe2_biaxial.small_np1
+         COMMAND $<TARGET_FILE:fe2_biaxial> ${small} --overwrite
+         WORKING_DIRECTORY ${work})
+add_test(NAME app.fe2_biaxial.small_np2
+         COMMAND ${COSMIC_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+                 $<TARGET_FILE:fe2_biaxial> ${work}/np2.prm --overwrite
+         WORKING_DIRECTORY ${work})
+file(WRITE ${work}/np2.prm "include ${small}\nsubsection Output\n set Directory = output/fe2_small_np2\nend\n")
+set_tests_properties(app.fe2_biaxial.small_np1 PROPERTIES ENVIRONMENT "${_fe2_env}"
+                     FIXTURES_SETUP fe2_small_np1 TIMEOUT 300)
+set_tests_properties(app.fe2_biaxial.small_np2 PROPERTIES ENVIRONMENT "${_fe2_env}"
+                     FIXTURES_SETUP fe2_small_np2 FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300
+                     PROCESSORS 2)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME app.fe2_biaxial.small_response
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_response.py
+                 ${work}/output/fe2_small/response.csv ${work}/output/fe2_small_np2/response.csv 1e5)
+set_tests_properties(app.fe2_biaxial.small_response PROPERTIES
+                     FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
+
+# Bad input is refused by name, with a non-zero exit.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/../apps/expect_failure.sh)
+function(fe2_bad_prm name text)
+  file(WRITE ${work}/bad_${name}.prm "include ${small}\n${ARGN}\n")
+  add_test(NAME app.fe2_biaxial.refuses.${name}
+           COMMAND ${expect} "${text}" 1 $<TARGET_FILE:fe2_biaxial> ${work}/bad_${name}.prm
+           WORKING_DIRECTORY ${work})
+  set_tests_properties(app.fe2_biaxial.refuses.${name} PROPERTIES ENVIRONMENT "${_fe2_env}")
+endfunction()
+fe2_bad_prm(rev_size "Material model/Dem rev/REV size"
+            "subsection Material model\n subsection Dem rev\n  set REV size = 2\n end\nend")
+fe2_bad_prm(dem_grains "DEM/Specimen/Number of grains"
+            "subsection DEM\n subsection Specimen\n  set Number of grains = 0\n end\nend")
+fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
+add_test(NAME app.fe2_biaxial.refuses.missing_file
+         COMMAND ${expect} "no_such.prm" 1 $<TARGET_FILE:fe2_biaxial> ${work}/no_such.prm)
+set_tests_properties(app.fe2_biaxial.refuses.missing_file PROPERTIES ENVIRONMENT "${_fe2_env}")
