@@ -39,7 +39,7 @@ namespace {
 /// `subsection Mesh` of the FE2 app: the mesh of the consolidated box and the platens.
 struct MeshParameters {
   unsigned int cells_x = 8, cells_y = 16, refinements = 0;
-  bool rough_platens = false, fixed_platen_rotation = false;
+  bool rough_platens = false, fixed_platen_rotation = false, rigid_side_walls = true;
 
   static void declare(dealii::ParameterHandler& prm) {
     namespace P = dealii::Patterns;
@@ -52,6 +52,10 @@ struct MeshParameters {
                       "u1 = 0.");
     prm.declare_entry("Platen rotation", "free", P::Selection("free|fixed"),
                       "free: no condition on phi on the platens; fixed: phi = 0.");
+    prm.declare_entry("Side walls", "rigid", P::Selection("rigid|membrane"),
+                      "rigid: as the DEM's side plates, one uniform u1 per wall under the force "
+                      "p H (needs smooth platens); membrane: the pressure on freely deforming "
+                      "lateral faces.");
     prm.leave_subsection();
   }
   void parse(dealii::ParameterHandler& prm) {
@@ -61,7 +65,10 @@ struct MeshParameters {
     refinements = prm.get_integer("Global refinements");
     rough_platens = prm.get("Platens") == "rough";
     fixed_platen_rotation = prm.get("Platen rotation") == "fixed";
+    rigid_side_walls = prm.get("Side walls") == "rigid";
     prm.leave_subsection();
+    if (rigid_side_walls && rough_platens)
+      throw apps::InputError("Mesh/Side walls", "rigid side walls need Mesh/Platens = smooth");
   }
 };
 
@@ -81,8 +88,8 @@ void declare(dealii::ParameterHandler& prm) {
 std::string hms(double s) {
   const long t = static_cast<long>(s + 0.5);
   std::ostringstream os;
-  os << t / 3600 << ':' << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ':'
-     << std::setw(2) << t % 60;
+  os << t / 3600 << ':' << std::setw(2) << std::setfill('0') << (t / 60) % 60 << ':' << std::setw(2)
+     << t % 60;
   return os.str();
 }
 
@@ -105,8 +112,8 @@ int run(int argc, char** argv) {
   try {
     apps::parse_biaxial_parameters(prm, dem, dem_run);
   } catch (const apps::InputError& e) {
-    throw apps::InputError("DEM/" + e.entry, std::string(e.what()).substr(
-                                                 std::string(e.what()).find("': ") + 3));
+    throw apps::InputError("DEM/" + e.entry,
+                           std::string(e.what()).substr(std::string(e.what()).find("': ") + 3));
   }
   prm.leave_subsection();
   MeshParameters mesh;
@@ -131,8 +138,8 @@ int run(int argc, char** argv) {
        ("consolidated_" + std::to_string(micro::fnv1a64(dem.fingerprint())) + ".bin"))
           .string();
   if (root)
-    std::cout << "Source specimen: " << dem.grains << " grains, p = " << dem.pressure
-              << " Pa ..." << std::flush;
+    std::cout << "Source specimen: " << dem.grains << " grains, p = " << dem.pressure << " Pa ..."
+              << std::flush;
   const auto t_source = std::chrono::steady_clock::now();
   fe2::SourceSpecimen source;
   if (root) // one rank consolidates and caches; the others then read the cache
@@ -142,10 +149,10 @@ int run(int argc, char** argv) {
     source = fe2::consolidated_specimen(dem, dem_run.output_directory, cache);
   const double box_w = source.box[1] - source.box[0], box_h = source.box[3] - source.box[2];
   if (root)
-    std::cout << " from " << fe2::to_string(source.origin) << " (" << source.path << ", "
-              << hms(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_source)
-                         .count())
-              << "), box " << box_w << " m x " << box_h << " m\n";
+    std::cout
+        << " from " << fe2::to_string(source.origin) << " (" << source.path << ", "
+        << hms(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_source).count())
+        << "), box " << box_w << " m x " << box_h << " m\n";
 
   BiaxialParameters specimen;
   specimen.width = box_w;
@@ -155,6 +162,7 @@ int run(int argc, char** argv) {
   specimen.global_refinements = mesh.refinements;
   specimen.rough_platens = mesh.rough_platens;
   specimen.fixed_platen_rotation = mesh.fixed_platen_rotation;
+  specimen.rigid_side_walls = mesh.rigid_side_walls;
   specimen.confining_pressure = dem.pressure;
   specimen.platen_displacement = -dem.final_strain * box_h;
 

@@ -72,10 +72,10 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   }
   std::ostringstream row;
   row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << r.eps11 << ','
-      << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ','
-      << info.newton.iterations << ',' << info.cutbacks << ',' << r.rev_evaluations << ','
-      << r.rev_newton_iterations << ',' << r.rev_fallbacks << ',' << r.rev_dem_steps << ','
-      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << '\n';
+      << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ',' << info.newton.iterations
+      << ',' << info.cutbacks << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ','
+      << r.rev_fallbacks << ',' << r.rev_dem_steps << ',' << std::setprecision(6) << r.rev_seconds
+      << ',' << r.rev_imbalance << '\n';
   csv_ += row.str();
   return r;
 }

@@ -1,7 +1,9 @@
 #include "cosmic/macro/biaxial_scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
@@ -46,6 +48,10 @@ void BiaxialParameters::declare_parameters(ParameterHandler& prm) {
                     "from load factor 0.");
   prm.declare_entry("Platen displacement", "-0.01", Patterns::Double(-1e300, 1e300),
                     "Final vertical displacement of the top platen [m]; negative = compression.");
+  prm.declare_entry("Side walls", "membrane", Patterns::Selection("membrane|rigid"),
+                    "membrane: the lateral faces deform freely under the pressure; rigid: as the "
+                    "DEM's side plates, u1 = 0 on the left face and one uniform u1 on the right "
+                    "face, loaded by p times the height (needs Platens = smooth).");
   prm.leave_subsection();
 }
 
@@ -64,7 +70,12 @@ void BiaxialParameters::parse_parameters(ParameterHandler& prm) {
   fixed_platen_rotation = prm.get("Platen rotation") == "fixed";
   confining_pressure = prm.get_double("Confining pressure");
   platen_displacement = prm.get_double("Platen displacement");
+  rigid_side_walls = prm.get("Side walls") == "rigid";
   prm.leave_subsection();
+  if (rigid_side_walls && rough_platens)
+    throw std::invalid_argument("Boundary conditions/Side walls = rigid needs Boundary "
+                                "conditions/Platens = smooth (a rough platen would hold the "
+                                "wall)");
 }
 
 void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
@@ -163,7 +174,26 @@ void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler
     for (const types::boundary_id id : {bottom, top})
       VectorTools::interpolate_boundary_values(dof_handler, id, zero, constraints,
                                                fe.component_mask(phi));
-  if (!p_.rough_platens) {
+  if (p_.rigid_side_walls) {
+    if (p_.rough_platens)
+      throw std::invalid_argument("rigid side walls need smooth platens");
+    // Left wall fixed (this also removes the rigid translation), right wall: one unknown.
+    VectorTools::interpolate_boundary_values(dof_handler, left, zero, constraints,
+                                             fe.component_mask(u1));
+    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_face());
+    for (const auto& cell : dof_handler.active_cell_iterators())
+      if (!cell->is_artificial())
+        for (const auto& face : cell->face_iterators())
+          if (face->at_boundary() && face->boundary_id() == right) {
+            face->get_dof_indices(dofs);
+            for (unsigned int k = 0; k < dofs.size(); ++k)
+              if (fe.face_system_to_component_index(k).first == 0 && dofs[k] != right_wall_dof_ &&
+                  constraints.can_store_line(dofs[k]) && !constraints.is_constrained(dofs[k])) {
+                constraints.add_line(dofs[k]);
+                constraints.add_entry(dofs[k], right_wall_dof_, 1.0);
+              }
+          }
+  } else if (!p_.rough_platens) {
     // Smooth platens leave a rigid horizontal translation: pin u1 at the bottom-left corner.
     const double tol = 1e-8 * std::max(width_, height_);
     for (const auto& cell : dof_handler.active_cell_iterators())
@@ -176,6 +206,34 @@ void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler
               constraints.add_line(dof);
           }
   }
+}
+
+void BiaxialScenario::add_relevant_dofs(const DoFHandler<2>& dof_handler,
+                                        IndexSet& relevant) const {
+  if (!p_.rigid_side_walls)
+    return;
+  // The smallest u1 DoF index on the right face, the same on every rank.
+  const FiniteElement<2>& fe = dof_handler.get_fe();
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_face());
+  types::global_dof_index master = numbers::invalid_dof_index;
+  for (const auto& cell : dof_handler.active_cell_iterators())
+    if (!cell->is_artificial())
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary() && face->boundary_id() == right) {
+          face->get_dof_indices(dofs);
+          for (unsigned int k = 0; k < dofs.size(); ++k)
+            if (fe.face_system_to_component_index(k).first == 0)
+              master = std::min(master, dofs[k]);
+        }
+  // (as a double: exact for any index below 2^53, and instantiated for every index type)
+  const double m = Utilities::MPI::min(
+      master == numbers::invalid_dof_index ? 1e300 : static_cast<double>(master),
+      dof_handler.get_communicator());
+  if (!(m < 1e300))
+    throw std::runtime_error("rigid side walls: the right face has no DoFs");
+  right_wall_dof_ = static_cast<types::global_dof_index>(m);
+  relevant.add_index(right_wall_dof_);
+  relevant.compress();
 }
 
 void BiaxialScenario::boundary_load(types::boundary_id, const Point<2>&, const Tensor<1, 2>& n,

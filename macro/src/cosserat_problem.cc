@@ -68,6 +68,7 @@ void CosseratProblem::setup() {
   dof_handler_.distribute_dofs(fe_);
   owned_ = dof_handler_.locally_owned_dofs();
   relevant_ = DoFTools::extract_locally_relevant_dofs(dof_handler_);
+  scenario_.add_relevant_dofs(dof_handler_, relevant_);
 
   make_constraints(0.0);
   DynamicSparsityPattern dsp(relevant_);

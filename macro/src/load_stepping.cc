@@ -1,6 +1,7 @@
 #include "cosmic/macro/load_stepping.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deal.II/base/timer.h>
 #include <iomanip>
 #include <sstream>
@@ -22,10 +23,14 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
       if (r.converged)
         return r;
       problem.reject_step();
-      if (cutbacks == params.max_cutbacks || t_try - t <= 0) {
+      // Abandoned after Max cutbacks halvings of this step, or once the increment would fall
+      // below the nominal one over 2^(Max cutbacks) (repeated cutbacks over several steps:
+      // no equilibrium path within reach, e.g. at a bifurcation).
+      if (cutbacks == params.max_cutbacks || t_try - t <= 0 ||
+          0.5 * dt < nominal * std::ldexp(1.0, -static_cast<int>(params.max_cutbacks))) {
         std::ostringstream s;
         s << "load step " << step << " (load factor " << t_try << ") failed after " << cutbacks
-          << " cutbacks: " << r.failure;
+          << " cutbacks (increment " << t_try - t << ", nominal " << nominal << "): " << r.failure;
         throw std::runtime_error(s.str());
       }
       ++cutbacks;

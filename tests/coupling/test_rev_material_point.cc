@@ -319,8 +319,9 @@ TEST(RevMaterialPointNewton, RimHalfStressRemovesTheVolumeBias) {
   EXPECT_GT(pb, 0.5 * pa);
   EXPECT_EQ(a.average.couple_stress, b.average.couple_stress);
   EXPECT_EQ(a.average.volume, b.average.volume);
-  std::printf("REV_5 pressure at zero drive: boundary formula %.1f kPa, rim contacts half %.1f kPa\n",
-              pa / 1e3, pb / 1e3);
+  std::printf(
+      "REV_5 pressure at zero drive: boundary formula %.1f kPa, rim contacts half %.1f kPa\n",
+      pa / 1e3, pb / 1e3);
 }
 
 TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically) {

@@ -103,13 +103,13 @@ TEST(DemRevModel, PrestressIsTheConfiningPressureWithTheRimHalfStress) {
   std::vector<macro::Point<2>> x;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 5; ++j)
-      x.push_back(macro::Point<2>(
-          w.point(micro::Walls::left).x() + (i + 0.5) / 3 * w.width(),
-          w.point(micro::Walls::bottom).y() + (j + 0.5) / 5 * w.height()));
+      x.push_back(macro::Point<2>(w.point(micro::Walls::left).x() + (i + 0.5) / 3 * w.width(),
+                                  w.point(micro::Walls::bottom).y() + (j + 0.5) / 5 * w.height()));
   const auto in = inputs(x, 0, 0, 0);
   double mean[2][2] = {{0, 0}, {0, 0}};
   int k = 0;
-  for (auto def : {coupling::RevStressDefinition::rim_half, coupling::RevStressDefinition::boundary}) {
+  for (auto def :
+       {coupling::RevStressDefinition::rim_half, coupling::RevStressDefinition::boundary}) {
     auto m = model(2, def, 1e-9);
     m.initialize(x);
     macro::ConstitutiveOutputs out;

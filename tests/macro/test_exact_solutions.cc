@@ -177,6 +177,41 @@ TEST(MacroExact, BiaxialConfiningPressureOnly) {
   EXPECT_NEAR(bottom, expected, 1e-10 * std::abs(expected));
 }
 
+TEST(MacroExact, BiaxialRigidSideWallsEqualTheMembraneForAHomogeneousState) {
+  // Smooth platens, lateral pressure, compression: the solution is homogeneous, so rigid side
+  // walls (u1 = 0 on the left, one u1 on the right) change nothing. The left wall's support
+  // then adds nothing to the pressure (its reaction vanishes) and the right face stays flat.
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialParameters bp;
+  bp.cells_x = 3;
+  bp.cells_y = 5;
+  bp.rough_platens = false;
+  bp.platen_displacement = -0.02;
+  bp.confining_pressure = 0.1;
+  const auto [membrane, membrane_bottom] = biaxial_T22(bp, law, 1);
+  bp.rigid_side_walls = true;
+  BiaxialScenario scenario(bp);
+  LinearCosserat model(law);
+  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, q2q1(), {}, {}, 0, false);
+  problem.setup();
+  for (double t : {0.0, 1.0}) {
+    ASSERT_TRUE(problem.solve_step(t).converged);
+    problem.accept_step();
+  }
+  const double rigid = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+  EXPECT_NEAR(rigid, membrane, 1e-9 * std::abs(membrane));
+  const double pH = 0.1 * scenario.height();
+  EXPECT_LT(std::abs(problem.boundary_reaction(BiaxialScenario::left, 0)), 1e-9 * pH);
+  (void)membrane_bottom;
+  // Refused with rough platens, which would hold the wall.
+  BiaxialParameters rough = bp;
+  rough.rough_platens = true;
+  BiaxialScenario bad(rough);
+  LinearCosserat m2(law);
+  CosseratProblem p2(MPI_COMM_WORLD, bad, m2, q2q1(), {}, {}, 0, false);
+  EXPECT_THROW(p2.setup(), std::invalid_argument);
+}
+
 TEST(MacroExact, BiaxialRoughPlatensAreStifferAndBalanced) {
   // Rough platens restrain the lateral expansion: the specimen is stiffer than with smooth
   // ones but softer than in uniaxial strain (lambda + 2 mu); top and bottom reactions balance.

@@ -47,12 +47,12 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "Interior equilibrium of an REV: newton (static, exact stiffness, condensed "
                     "tangent; falls back to the dynamics where it must) | dynamic (damped DEM, "
                     "finite-difference tangent).");
-  prm.declare_entry("Newton tolerance", "1e-11", P::Double(),
+  prm.declare_entry("Newton tolerance", "1e-9", P::Double(),
                     "Largest generalized force on a free grain over the mean contact force, > 0. "
-                    "The REVs' round-off is the floor of the macro residual: keep it well below "
-                    "the macro Newton tolerance.");
-  prm.declare_entry("Newton max iterations", std::to_string(d.newton.max_iterations),
-                    P::Integer(), ">= 1.");
+                    "It sets the floor of the macro residual (Newton/Absolute residual); below "
+                    "about 1e-11 some REVs reach their round-off first and fall back.");
+  prm.declare_entry("Newton max iterations", std::to_string(d.newton.max_iterations), P::Integer(),
+                    ">= 1.");
   prm.declare_entry("Max grain move", "0.25", P::Double(),
                     "Newton's result is refused (the dynamics take over) if a grain moved more "
                     "than this from the predictor [mean grain diameters], > 0.");
@@ -70,8 +70,8 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   coupling::RevMaterialParameters r;
   const int n = prm.get_integer("REV size");
   check(n >= 3, "REV size", "must be >= 3, got " + std::to_string(n));
-  r.solver = prm.get("Solver") == "dynamic" ? coupling::RevSolver::dynamic
-                                            : coupling::RevSolver::newton;
+  r.solver =
+      prm.get("Solver") == "dynamic" ? coupling::RevSolver::dynamic : coupling::RevSolver::newton;
   r.newton.tolerance = prm.get_double("Newton tolerance");
   check(r.newton.tolerance > 0, "Newton tolerance", "must be > 0");
   r.newton.max_iterations = prm.get_integer("Newton max iterations");
@@ -81,7 +81,7 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   r.unbalanced_tolerance = prm.get_double("Relaxation tolerance");
   check(r.unbalanced_tolerance > 0, "Relaxation tolerance", "must be > 0");
   r.stress = prm.get("Stress definition") == "boundary" ? coupling::RevStressDefinition::boundary
-                                                         : coupling::RevStressDefinition::rim_half;
+                                                        : coupling::RevStressDefinition::rim_half;
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
   set_parameters(n, r, threads);
@@ -147,8 +147,8 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
 void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) {
   const std::size_t n = points_.size();
   if (in.size() != n)
-    throw std::logic_error("DemRevModel::evaluate: " + std::to_string(in.size()) +
-                           " inputs for " + std::to_string(n) + " points");
+    throw std::logic_error("DemRevModel::evaluate: " + std::to_string(in.size()) + " inputs for " +
+                           std::to_string(n) + " points");
   const auto t0 = std::chrono::steady_clock::now();
   std::string failure;
   double slowest = 0;
@@ -166,8 +166,8 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
       responses_[q] = points_[q].evaluate(k, true);
       const auto& r = responses_[q];
       if (!r.converged)
-        why = "no equilibrium (unbalanced force ratio " +
-              std::to_string(r.unbalanced_force_ratio) + ", path " + to_string(r.path) + ")";
+        why = "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
+              ", path " + to_string(r.path) + ")";
       else if (r.average.status != coupling::RevStatus::ok)
         why = std::string("no averages (") + coupling::to_string(r.average.status) + ")";
       else if (!r.tangent.allFinite())

@@ -13,7 +13,11 @@
  *   corner to remove the rigid translation;
  * - rotation on the platens: free, or phi = 0;
  * - lateral faces: traction -p n (confining pressure p >= 0), at full value for every t,
- *   so the state at t = 0 is the confined specimen before axial loading.
+ *   so the state at t = 0 is the confined specimen before axial loading;
+ * - side walls `membrane` (default): the lateral faces deform freely under the pressure;
+ *   `rigid`, as the plates of the DEM box: u1 = 0 on the left face, and u1 on the right face
+ *   is one unknown (every u1 DoF of the face tied to one of them), loaded by the pressure
+ *   times the height. Needs smooth platens.
  */
 #include "cosmic/macro/scenario.h"
 
@@ -30,6 +34,7 @@ struct BiaxialParameters {
   unsigned int global_refinements = 0;
   bool rough_platens = true;
   bool fixed_platen_rotation = false;
+  bool rigid_side_walls = false;
   double confining_pressure = 0.0;    ///< p [Pa]
   double platen_displacement = -0.01; ///< final top displacement [m]
 
@@ -47,6 +52,8 @@ public:
   void create_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
                                  dealii::AffineConstraints<double>& constraints) const override;
+  void add_relevant_dofs(const dealii::DoFHandler<2>& dof_handler,
+                         dealii::IndexSet& relevant) const override;
   std::set<dealii::types::boundary_id> loaded_boundaries() const override { return {left, right}; }
   void boundary_load(dealii::types::boundary_id id, const dealii::Point<2>& x,
                      const dealii::Tensor<1, 2>& normal, double t, dealii::Tensor<1, 2>& traction,
@@ -61,6 +68,8 @@ private:
   BiaxialParameters p_;
   mutable double width_ = 0, height_ = 0;
   mutable dealii::Point<2> lower_left_;
+  /// Rigid side walls: the u1 DoF of the right face that the others are tied to.
+  mutable dealii::types::global_dof_index right_wall_dof_ = dealii::numbers::invalid_dof_index;
 };
 
 } // namespace cosmic::macro

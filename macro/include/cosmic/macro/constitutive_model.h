@@ -93,9 +93,7 @@ public:
   /// The same for points at these reference positions (in their numbering); what the FE
   /// model calls. Models whose points depend on where they are (an REV cut from a specimen)
   /// override it; the default forwards to initialize(positions.size()).
-  virtual void initialize(const std::vector<Point<2>>& positions) {
-    initialize(positions.size());
-  }
+  virtual void initialize(const std::vector<Point<2>>& positions) { initialize(positions.size()); }
 
   /// Trial evaluation of every point: fills @p out (which is resized by the caller).
   /// Must not change the committed history. May throw ConstitutiveFailure.

@@ -8,7 +8,9 @@
  * model's history and the solution are reverted, the increment is halved and the step is
  * retried; the reason is logged. After a successful cut-back step the increment grows back
  * (doubling, up to the nominal one). An unconverged step is never accepted: after
- * `Max cutbacks` halvings in a row the run stops with an exception naming the cause, and
+ * `Max cutbacks` halvings in a row, or when the increment would fall below the nominal one
+ * over 2^(Max cutbacks) (cutbacks recurring over several steps), the run stops with an
+ * exception naming the cause, and
  * the steps converged so far have already been reported to the callback (and written).
  */
 #include "cosmic/macro/cosserat_problem.h"

@@ -1,4 +1,5 @@
 #pragma once
+#include <deal.II/base/index_set.h>
 /**
  * @file
  * A boundary-value problem for the Cosserat solver: mesh, supports and loads as functions
@@ -31,6 +32,11 @@ public:
   /// which is initialised on the locally relevant DoFs.
   virtual void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
                                          dealii::AffineConstraints<double>& constraints) const = 0;
+
+  /// DoFs the constraints refer to beyond the locally relevant ones of this rank (e.g. the one
+  /// DoF a rigid wall's displacements are tied to); added to the ghosted set. Collective.
+  virtual void add_relevant_dofs(const dealii::DoFHandler<2>& /*dof_handler*/,
+                                 dealii::IndexSet& /*relevant*/) const {}
 
   /// Boundary ids that carry a prescribed traction and/or couple traction.
   virtual std::set<dealii::types::boundary_id> loaded_boundaries() const { return {}; }

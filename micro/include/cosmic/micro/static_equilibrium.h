@@ -79,7 +79,7 @@ private:
   Eigen::VectorXd scale_; ///< per master: 1 (translation) or 1 / length (rotation)
   StaticContactState state_;
   Eigen::SparseMatrix<double> K_; ///< K = -dr/dq when sparse_
-  Eigen::MatrixXd K_dense_;        ///< the same otherwise
+  Eigen::MatrixXd K_dense_;       ///< the same otherwise
   /// The scaled reduced stiffness S Z^T K Z S + mu I: dense up to dense_limit masters, else sparse.
   static constexpr int dense_limit = 240;
   bool sparse_ = false;

@@ -27,10 +27,10 @@ namespace cosmic::fe2 {
 struct RevStatistics {
   std::size_t evaluations = 0;
   std::size_t newton_iterations = 0;
-  std::size_t fallbacks = 0;      ///< Newton refused: damped dynamics
-  std::int64_t dem_steps = 0;     ///< of the dynamics (fallbacks, or solver dynamic)
-  double seconds = 0;             ///< wall time of the evaluation
-  double max_point_seconds = 0;   ///< the slowest point
+  std::size_t fallbacks = 0;    ///< Newton refused: damped dynamics
+  std::int64_t dem_steps = 0;   ///< of the dynamics (fallbacks, or solver dynamic)
+  double seconds = 0;           ///< wall time of the evaluation
+  double max_point_seconds = 0; ///< the slowest point
 };
 
 class DemRevModel : public macro::ConstitutiveModel {

@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""Compares an FE2 run with the pure-DEM run of the same specimen.
+
+Usage: compare_fe2_dem.py FE2_DIR DEM_DIR [-o file.png] [--table file.md]
+
+Reads FE2_DIR/response.csv (fe2_biaxial) and DEM_DIR/response.csv (dem_biaxial); both have the
+columns eps11, eps22, eps_v, T11, T22 in SI units, compression negative. Draws
+  left:  -T22 [kPa] against -eps22 [%] for both, peaks marked;
+  right: eps_v [%] against -eps22 [%] (positive = dilation);
+and prints (and writes with --table) a Markdown table: the secant stiffness at -eps22 = 0.1 %
+(from the first row), the peak of -T22 and its strain, -T22 at 5 % and 10 % (where reached),
+and eps_v at 2 % and 5 %. Writes FE2_DIR/comparison.png unless -o is given.
+"""
+
+import argparse
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+
+def read_response(path):
+    """The columns of a response.csv as a dict of float arrays; needs eps22, eps_v, T22."""
+    data = np.genfromtxt(path, delimiter=",", names=True, invalid_raise=False)
+    for c in ("eps22", "eps_v", "T22"):
+        if c not in data.dtype.names:
+            raise ValueError(f"{path}: no column {c}")
+    return {n: np.atleast_1d(data[n]) for n in data.dtype.names}
+
+
+def at(strain, values, s):
+    """values interpolated at compressive strain s (-eps22), or None past the end."""
+    if s > strain[-1] + 1e-12:
+        return None
+    return float(np.interp(s, strain, values))
+
+
+def summary(r):
+    s = -r["eps22"]
+    t = -r["T22"]
+    k = int(np.argmax(t))
+    t01 = at(s, t, 0.001)
+    return {
+        "secant stiffness at 0.1 % [MPa]": None if t01 is None else (t01 - t[0]) / 0.001 / 1e6,
+        "peak -T22 [kPa]": t[k] / 1e3,
+        "-eps22 at peak [%]": 100 * s[k],
+        "-T22 at 5 % [kPa]": None if at(s, t, 0.05) is None else at(s, t, 0.05) / 1e3,
+        "-T22 at 10 % [kPa]": None if at(s, t, 0.10) is None else at(s, t, 0.10) / 1e3,
+        "eps_v at 2 % [%]": None if at(s, r["eps_v"], 0.02) is None else 100 * at(s, r["eps_v"], 0.02),
+        "eps_v at 5 % [%]": None if at(s, r["eps_v"], 0.05) is None else 100 * at(s, r["eps_v"], 0.05),
+        "last -eps22 [%]": 100 * s[-1],
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("fe2")
+    ap.add_argument("dem")
+    ap.add_argument("-o", "--output")
+    ap.add_argument("--table")
+    a = ap.parse_args()
+    fe2 = read_response(os.path.join(a.fe2, "response.csv"))
+    dem = read_response(os.path.join(a.dem, "response.csv"))
+    sf, sd = summary(fe2), summary(dem)
+    fmt = lambda v: "—" if v is None else f"{v:.3g}"  # noqa: E731
+    lines = ["| quantity | FE² | pure DEM | FE² / DEM |", "| --- | --- | --- | --- |"]
+    for key in sf:
+        ratio = None if sf[key] is None or not sd[key] else sf[key] / sd[key]
+        lines.append(f"| {key} | {fmt(sf[key])} | {fmt(sd[key])} | {fmt(ratio)} |")
+    table = "\n".join(lines)
+    print(table)
+    if a.table:
+        with open(a.table, "w") as f:
+            f.write(table + "\n")
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r, label, style in ((dem, "pure DEM", "k-"), (fe2, "FE²", "C0-")):
+        s = -100 * r["eps22"]
+        ax[0].plot(s, -r["T22"] / 1e3, style, lw=1.2, label=label)
+        ax[1].plot(s, 100 * r["eps_v"], style, lw=1.2, label=label)
+        k = int(np.argmax(-r["T22"]))
+        ax[0].plot(s[k], -r["T22"][k] / 1e3, "o", color=style[:-1] or "k", ms=4)
+    ax[0].set_xlabel("-ε22 [%]")
+    ax[0].set_ylabel("-T22 [kPa]")
+    ax[1].set_xlabel("-ε22 [%]")
+    ax[1].set_ylabel("εv [%] (dilation > 0)")
+    for x in ax:
+        x.grid(alpha=0.3)
+        x.legend()
+    fig.tight_layout()
+    out = a.output or os.path.join(a.fe2, "comparison.png")
+    fig.savefig(out, dpi=120)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
