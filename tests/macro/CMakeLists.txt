@@ -16,6 +16,7 @@ function(cosmic_macro_gtest exe suite)
   foreach(case IN LISTS ARGN)
     add_test(NAME macro.${suite}.${case} COMMAND ${exe} --gtest_filter=${suite}.${case})
     set_tests_properties(macro.${suite}.${case} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
+    set_property(GLOBAL APPEND PROPERTY cosmic_registered_${exe} "${suite}.${case}")
   endforeach()
 endfunction()
 
@@ -31,6 +32,16 @@ cosmic_macro_gtest(test_macro_fe MacroSolver
   ManufacturedRatesQ2Q1Decoupled ManufacturedRatesQ2Q1Coupled ManufacturedRatesQ2Q2Coupled
   CutbackRecoversAndHistorySurvivesRejectedSteps
   RunStopsWhenCutbacksAreExhausted)
+
+# Every gtest case of the two executables above is registered: a check that fails otherwise.
+foreach(exe test_macro_constitutive test_macro_fe)
+  get_property(_registered GLOBAL PROPERTY cosmic_registered_${exe})
+  string(REPLACE ";" "," _registered "${_registered}")
+  add_test(NAME macro.registered.${exe}
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${exe}> "-DREGISTERED=${_registered}"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_registered.cmake)
+  set_tests_properties(macro.registered.${exe} PROPERTIES ENVIRONMENT "${_macro_env}")
+endforeach()
 
 find_program(COSMIC_MPIEXEC NAMES mpiexec mpirun REQUIRED)
 set(COSMIC_MPIEXEC_FLAGS --allow-run-as-root --oversubscribe)
