@@ -1,7 +1,7 @@
 #pragma once
 /// @file overlap.h
 /// Overlap of two convex polygons, and of a convex polygon with a wall half-plane: the kernel of
-/// the area-overlap contact law (method.md section 2).
+/// the area-overlap contact law (docs/method.md section 2).
 
 #include <cosmic/micro/polygon.h>
 
