@@ -30,12 +30,7 @@ namespace {
 using namespace cosmic;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 
-Vector6 components(const coupling::RevResult& r) {
-  Vector6 c;
-  c << r.stress(0, 0), r.stress(0, 1), r.stress(1, 0), r.stress(1, 1), r.couple_stress.x(),
-      r.couple_stress.y();
-  return c;
-}
+const auto components = coupling::RevMaterialPoint::components;
 
 struct Check {
   std::string path;

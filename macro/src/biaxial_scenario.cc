@@ -155,6 +155,25 @@ void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
       throw std::runtime_error("degenerate geometry: a side of the specimen has no faces");
 }
 
+namespace {
+/// The u1 DoFs on the faces with boundary id `id` of the non-artificial cells of this rank.
+std::vector<types::global_dof_index> u1_dofs_on(const DoFHandler<2>& dof_handler,
+                                                types::boundary_id id) {
+  const FiniteElement<2>& fe = dof_handler.get_fe();
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_face()), out;
+  for (const auto& cell : dof_handler.active_cell_iterators())
+    if (!cell->is_artificial())
+      for (const auto& face : cell->face_iterators())
+        if (face->at_boundary() && face->boundary_id() == id) {
+          face->get_dof_indices(dofs);
+          for (unsigned int k = 0; k < dofs.size(); ++k)
+            if (fe.face_system_to_component_index(k).first == 0)
+              out.push_back(dofs[k]);
+        }
+  return out;
+}
+} // namespace
+
 void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler, double t,
                                                 AffineConstraints<double>& constraints) const {
   const FiniteElement<2>& fe = dof_handler.get_fe();
@@ -180,19 +199,12 @@ void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler
     // Left wall fixed (this also removes the rigid translation), right wall: one unknown.
     VectorTools::interpolate_boundary_values(dof_handler, left, zero, constraints,
                                              fe.component_mask(u1));
-    std::vector<types::global_dof_index> dofs(fe.n_dofs_per_face());
-    for (const auto& cell : dof_handler.active_cell_iterators())
-      if (!cell->is_artificial())
-        for (const auto& face : cell->face_iterators())
-          if (face->at_boundary() && face->boundary_id() == right) {
-            face->get_dof_indices(dofs);
-            for (unsigned int k = 0; k < dofs.size(); ++k)
-              if (fe.face_system_to_component_index(k).first == 0 && dofs[k] != right_wall_dof_ &&
-                  constraints.can_store_line(dofs[k]) && !constraints.is_constrained(dofs[k])) {
-                constraints.add_line(dofs[k]);
-                constraints.add_entry(dofs[k], right_wall_dof_, 1.0);
-              }
-          }
+    for (const auto dof : u1_dofs_on(dof_handler, right))
+      if (dof != right_wall_dof_ && constraints.can_store_line(dof) &&
+          !constraints.is_constrained(dof)) {
+        constraints.add_line(dof);
+        constraints.add_entry(dof, right_wall_dof_, 1.0);
+      }
   } else if (!p_.rough_platens) {
     // Smooth platens leave a rigid horizontal translation: pin u1 at the bottom-left corner.
     const double tol = 1e-8 * std::max(width_, height_);
@@ -213,18 +225,9 @@ void BiaxialScenario::add_relevant_dofs(const DoFHandler<2>& dof_handler,
   if (!p_.rigid_side_walls)
     return;
   // The smallest u1 DoF index on the right face, the same on every rank.
-  const FiniteElement<2>& fe = dof_handler.get_fe();
-  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_face());
   types::global_dof_index master = numbers::invalid_dof_index;
-  for (const auto& cell : dof_handler.active_cell_iterators())
-    if (!cell->is_artificial())
-      for (const auto& face : cell->face_iterators())
-        if (face->at_boundary() && face->boundary_id() == right) {
-          face->get_dof_indices(dofs);
-          for (unsigned int k = 0; k < dofs.size(); ++k)
-            if (fe.face_system_to_component_index(k).first == 0)
-              master = std::min(master, dofs[k]);
-        }
+  for (const auto dof : u1_dofs_on(dof_handler, right))
+    master = std::min(master, dof);
   // (as a double: exact for any index below 2^53, and instantiated for every index type)
   const double m = Utilities::MPI::min(
       master == numbers::invalid_dof_index ? 1e300 : static_cast<double>(master),

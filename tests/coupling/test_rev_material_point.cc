@@ -202,12 +202,7 @@ coupling::RevMaterialParameters dynamic_parameters() {
   return p;
 }
 
-Eigen::Matrix<double, 6, 1> components(const coupling::RevResult& r) {
-  Eigen::Matrix<double, 6, 1> c;
-  c << r.stress(0, 0), r.stress(0, 1), r.stress(1, 0), r.stress(1, 1), r.couple_stress.x(),
-      r.couple_stress.y();
-  return c;
-}
+const auto components = RevMaterialPoint::components;
 
 /// |difference| relative to the norm of <T> (stress rows) and of <m> scaled by d (couple rows).
 double relative_difference(const coupling::RevResult& a, const coupling::RevResult& b, double d) {

@@ -136,6 +136,9 @@ public:
   /// The trial state is dropped; the next evaluation starts from the committed state again.
   void revert();
 
+  /// (T11, T12, T21, T22, m1, m2) of an average: the rows of the tangent.
+  static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
+
   int members() const { return committed_.size(); }
   int boundary_particles() const { return static_cast<int>(boundary_.size()); }
   double mean_diameter() const { return mean_diameter_; }
@@ -160,7 +163,6 @@ private:
   Eigen::Matrix2d rim_correction(const micro::Sample& s, double volume) const;
   /// The condensed tangent at the converged state of `solver` (the trial state).
   Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver) const;
-  static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
 
   RevMaterialParameters params_;
   micro::Sample committed_, trial_;
