@@ -4,6 +4,7 @@ add_library(cosmic_coupling
   src/rev_set.cc
   src/homogenization.cc
   src/boundary_average.cc
+  src/rev_boundary_constraints.cc
   src/rev_material_point.cc
   src/homogenizer_index.cc
   src/basis_particles.cc

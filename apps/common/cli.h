@@ -27,4 +27,18 @@ inline std::optional<long> integer_option(const std::string& option, const std::
   return n;
 }
 
+/// The whole of `text` as a number, or nothing (empty, trailing characters, out of range).
+inline std::optional<double> parse_number(const std::string& text) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (...) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size())
+    return std::nullopt;
+  return x;
+}
+
 } // namespace cosmic::apps

@@ -254,3 +254,18 @@ void read_parameter_file(ParameterHandler& prm, const std::string& file) {
 }
 
 } // namespace cosmic::apps
+
+namespace cosmic::apps {
+
+micro::BiaxialParameters read_biaxial_run(const std::string& dir) {
+  ParameterHandler prm;
+  declare_biaxial_parameters(prm);
+  read_parameter_file(prm, dir + "/parameters.prm");
+  micro::BiaxialParameters p;
+  micro::BiaxialRunOptions run;
+  parse_biaxial_parameters(prm, p, run);
+  p.threads = 1;
+  return p;
+}
+
+} // namespace cosmic::apps

@@ -32,4 +32,7 @@ void check_biaxial_test(const micro::BiaxialTest& test);
 /// Reads `file` (throws InputError naming the file or the entry on failure).
 void read_parameter_file(dealii::ParameterHandler& prm, const std::string& file);
 
+/// The parameters of the dem_biaxial run in folder `dir` (its parameters.prm), with one thread.
+micro::BiaxialParameters read_biaxial_run(const std::string& dir);
+
 } // namespace cosmic::apps

@@ -196,8 +196,10 @@ int run(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       run_load_path(problem, steps, true, [&](const LoadStepInfo& info) {
         const Fe2Row row = response.record(info);
-        if (root)
+        if (root) {
           write_file_atomically(out_dir / "response.csv", response.csv());
+          write_file_atomically(out_dir / "newton.csv", response.newton_csv());
+        }
         if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
           fields.write(problem, info.step, info.load_factor);
         const double elapsed =

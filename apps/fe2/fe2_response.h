@@ -26,6 +26,8 @@ public:
   /// The row of a converged step (collective: every rank calls it).
   Fe2Row record(const LoadStepInfo& info);
   const std::string& csv() const { return csv_; }
+  /// newton.csv: |R_k| of every Newton iteration of every converged step.
+  const std::string& newton_csv() const { return newton_csv_; }
 
 private:
   /// Mean of displacement component c over boundary `id` (collective).
@@ -36,7 +38,7 @@ private:
   const fe2::DemRevModel* rev_model_;
   double pressure_;
   fe2::RevStatistics seen_; ///< totals up to the previous row
-  std::string csv_;
+  std::string csv_, newton_csv_;
 };
 
 } // namespace cosmic::macro

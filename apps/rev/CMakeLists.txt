@@ -4,3 +4,6 @@ target_link_libraries(rev_study PRIVATE cosmic::coupling cosmic::dem_app_paramet
 # The condensed REV tangent against finite differences on REVs cut from a biaxial run.
 add_executable(rev_tangent_check rev_tangent_check.cc)
 target_link_libraries(rev_tangent_check PRIVATE cosmic::coupling cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)
+# REV material points under the boundary constraints D, P and T on the homogeneous path.
+add_executable(rev_constraint_study rev_constraint_study.cc)
+target_link_libraries(rev_constraint_study PRIVATE cosmic::coupling cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)

@@ -103,13 +103,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   try {
-    dealii::ParameterHandler prm;
-    apps::declare_biaxial_parameters(prm);
-    apps::read_parameter_file(prm, input + "/parameters.prm");
-    micro::BiaxialParameters bp;
-    micro::BiaxialRunOptions run;
-    apps::parse_biaxial_parameters(prm, bp, run);
-    bp.threads = 1;
+    const micro::BiaxialParameters bp = apps::read_biaxial_run(input);
     char name[64];
     std::snprintf(name, sizeof name, "/snapshots/snapshot_%04ld.bin", snapshot);
     const auto snap = micro::read_snapshot(input + name);

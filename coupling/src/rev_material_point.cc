@@ -1,4 +1,5 @@
 #include "boundary_average.h"
+#include "rev_boundary_constraints.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +30,20 @@ const char* to_string(RevSolvePath p) {
     return "dynamic";
   case RevSolvePath::dynamic_polished:
     return "dynamic+newton";
+  case RevSolvePath::relaxed:
+    return "relaxed+newton";
+  }
+  return "?";
+}
+
+const char* to_string(RevBoundary b) {
+  switch (b) {
+  case RevBoundary::affine:
+    return "affine";
+  case RevBoundary::periodic:
+    return "periodic";
+  case RevBoundary::minimal:
+    return "minimal";
   }
   return "?";
 }
@@ -48,6 +63,11 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.strain_step > 0.0, "strain_step must be > 0");
   check(params_.relaxation_damping >= 0.0, "relaxation_damping must be >= 0");
   check(params_.max_grain_move > 0.0, "max_grain_move must be > 0");
+  check(params_.max_substeps >= 1, "max_substeps must be >= 1");
+  check(params_.max_relaxation_iterations >= 1, "max_relaxation_iterations must be >= 1");
+  check(params_.boundary == RevBoundary::affine || params_.solver == RevSolver::newton,
+        std::string("boundary ") + to_string(params_.boundary) +
+            " needs solver newton (the dynamics hold the boundary particles, as affine does)");
   check(params_.newton.tolerance > 0.0, "newton.tolerance must be > 0");
   check(params_.newton.max_iterations >= 1, "newton.max_iterations must be >= 1");
   check(params_.newton.max_halvings >= 0, "newton.max_halvings must be >= 0");
@@ -109,33 +129,42 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   response_.tangent.setConstant(nan);
   if (params_.solver != RevSolver::newton)
     return;
-  // The static solver's boundary constraints: every dof of a boundary particle is held.
-  const int nb = static_cast<int>(boundary_.size());
+  build_constraints();
+}
+
+void RevMaterialPoint::build_constraints() {
   contacts_ = micro::StaticContacts(committed_);
-  constraints_ = micro::DofConstraints(contacts_.dofs());
-  constraint_rates_ = Eigen::MatrixXd::Zero(3 * nb, 6);
-  for (int b = 0; b < nb; ++b) {
-    const Vec2& X = boundary_ref_[b];
-    for (int c = 0; c < 3; ++c)
-      constraints_.fix(3 * boundary_[b] + c);
-    constraint_rates_.block<1, 2>(3 * b, 0) = X.transpose();     // x: gamma11, gamma12
-    constraint_rates_.block<1, 2>(3 * b + 1, 2) = X.transpose(); // y: gamma21, gamma22
-    constraint_rates_.block<1, 2>(3 * b + 2, 4) = X.transpose(); // theta: kappa1, kappa2
-  }
-  constraints_.close();
+  detail::RevConstraintSet set = detail::rev_boundary_constraints(
+      params_.boundary, contacts_.dofs(), boundary_, boundary_ref_, origin_);
+  constraints_ = std::move(set.constraints);
+  constraint_offsets_ = std::move(set.offsets);
+  constraint_rates_ = std::move(set.rates);
+  pairs_ = std::move(set.pairs);
 }
 
 Eigen::VectorXd RevMaterialPoint::constraint_values(const CosseratKinematics& k) const {
-  const int nb = static_cast<int>(boundary_.size());
-  Eigen::VectorXd b(3 * nb);
-  for (int i = 0; i < nb; ++i) {
-    const Vec2& X = boundary_ref_[i];
-    const Vec2 x = origin_ + X + k.strain * X;
-    b(3 * i) = x.x();
-    b(3 * i + 1) = x.y();
-    b(3 * i + 2) = k.curvature.dot(X);
+  Eigen::Matrix<double, 6, 1> v;
+  v << k.strain(0, 0), k.strain(0, 1), k.strain(1, 0), k.strain(1, 1), k.curvature.x(),
+      k.curvature.y();
+  return constraint_offsets_ + constraint_rates_ * v;
+}
+
+double RevMaterialPoint::constraint_violation() const {
+  if (params_.solver != RevSolver::newton)
+    return nan;
+  return constraints_.violation(contacts_.configuration(trial_),
+                                constraint_values(trial_kinematics_));
+}
+
+void RevMaterialPoint::predict(Eigen::VectorXd& q, const CosseratKinematics& from,
+                               const CosseratKinematics& to) const {
+  const Eigen::Matrix2d dg = to.strain - from.strain;
+  const Vec2 dk = to.curvature - from.curvature;
+  for (int g = 0; g < contacts_.grains(); ++g) {
+    const Vec2 X = Vec2(q(3 * g), q(3 * g + 1)) - origin_;
+    q.segment<2>(3 * g) += dg * X;
+    q(3 * g + 2) += dk.dot(X);
   }
-  return b;
 }
 
 void RevMaterialPoint::apply(micro::Sample& s, const Eigen::VectorXd& q) const {
@@ -307,21 +336,64 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.converged = true;
     }
   };
+  // Pseudo-transient continuation from q, then Newton without the move limit.
+  const auto try_relaxed = [&](Eigen::VectorXd& q) {
+    const Eigen::VectorXd b = constraint_values(k);
+    response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
+    const micro::StaticSolverReport rep = solver->solve(q, b);
+    response_.newton_iterations += rep.iterations;
+    response_.newton_residual = rep.residual_ratio;
+    response_.zero_modes = rep.zero_modes;
+    if (rep.converged && rep.stable) {
+      at_newton_equilibrium = true;
+      apply(trial_, q);
+      response_.path = RevSolvePath::relaxed;
+      response_.converged = true;
+    }
+  };
   try {
     if (params_.solver == RevSolver::newton) {
       // Predictor: the committed state moved by the affine motion of the increment.
       Eigen::VectorXd q = contacts_.configuration(committed_);
-      const Eigen::Matrix2d dg = k.strain - committed_kinematics_.strain;
-      const Vec2 dk = k.curvature - committed_kinematics_.curvature;
-      for (int g = 0; g < committed_.size(); ++g) {
-        const Vec2 X = committed_.position(g) - origin_;
-        q.segment<2>(3 * g) += dg * X;
-        q(3 * g + 2) += dk.dot(X);
-      }
+      predict(q, committed_kinematics_, k);
       try_newton(q, RevSolvePath::newton);
+      // P and T have no dynamics to fall back on: the increment in 2, 4, ... substeps.
+      for (int n = 2; !at_newton_equilibrium && params_.boundary != RevBoundary::affine &&
+                      n <= params_.max_substeps;
+           n *= 2) {
+        q = contacts_.configuration(committed_);
+        CosseratKinematics at = committed_kinematics_;
+        for (int i = 1; i <= n; ++i) {
+          CosseratKinematics next;
+          next.strain = committed_kinematics_.strain +
+                        (k.strain - committed_kinematics_.strain) * (double(i) / n);
+          next.curvature = committed_kinematics_.curvature +
+                           (k.curvature - committed_kinematics_.curvature) * (double(i) / n);
+          predict(q, at, next);
+          at = next;
+          if (i < n) {
+            micro::StaticSolverReport rep;
+            const bool ok = newton(q, next, *solver, rep);
+            response_.newton_iterations += rep.iterations;
+            if (!ok)
+              break;
+          } else {
+            try_newton(q, RevSolvePath::newton);
+          }
+        }
+        response_.substeps = n;
+      }
       response_.fallback = !at_newton_equilibrium;
+      if (!at_newton_equilibrium && params_.boundary != RevBoundary::affine) {
+        // P, T: no dynamics to fall back on; pseudo-transient continuation from the predictor
+        // follows the REV to a stable state as they would, without the move limit.
+        q = contacts_.configuration(committed_);
+        predict(q, committed_kinematics_, k);
+        response_.path = RevSolvePath::relaxed;
+        try_relaxed(q);
+      }
     }
-    if (!at_newton_equilibrium) {
+    if (!at_newton_equilibrium && params_.boundary == RevBoundary::affine) {
       response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
                               response_.converged);
       response_.path = RevSolvePath::dynamic;
@@ -329,6 +401,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         // Polish the end state of the dynamics with Newton; keep it if that works.
         Eigen::VectorXd q = contacts_.configuration(trial_);
         try_newton(q, RevSolvePath::dynamic_polished);
+        if (!at_newton_equilibrium && params_.relaxed_fallback) { // e.g. a grain moved too far
+          q = contacts_.configuration(trial_);
+          try_relaxed(q);
+        }
       }
     }
   } catch (...) {
@@ -343,7 +419,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   if (tangent && at_newton_equilibrium) {
     response_.tangent = condensed_tangent(*solver);
     response_.condensed_tangent = true;
-  } else if (tangent) {
+  } else if (tangent && params_.boundary == RevBoundary::affine) {
     const Eigen::Matrix<double, 6, 1> base = components(response_.average);
     for (int c = 0; c < 6; ++c) {
       CosseratKinematics perturbed = k;

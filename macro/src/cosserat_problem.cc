@@ -346,22 +346,27 @@ NewtonResult CosseratProblem::solve_step(double t) {
 
   NewtonResult result;
   double r0 = 0, last_correction = 0, step_change = 0;
-  PETScWrappers::MPI::Vector change(owned_, comm_);
+  PETScWrappers::MPI::Vector change(owned_, comm_), base(owned_, comm_);
+  bool assembled = false; // by the line search, at the iterate it accepted
   for (unsigned int k = 0;; ++k) {
     std::string failure;
-    if (!evaluate_model(failure)) {
-      result.failure =
-          "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
-      return result;
-    }
     // Iteration 0 linearises about the converged state and carries the increment of the
     // boundary values in its constraints; r0 then measures the whole load increment.
     const auto& constraints = k == 0 ? increment_constraints_ : zero_constraints_;
-    assemble_system(true, constraints);
+    if (!assembled) {
+      if (!evaluate_model(failure)) {
+        result.failure =
+            "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
+        return result;
+      }
+      assemble_system(true, constraints);
+    }
+    assembled = false;
     const double r = residual_.l2_norm();
     if (k == 0)
       r0 = result.initial_residual = r;
     result.final_residual = r;
+    result.residuals.push_back(r);
     if (verbose_)
       pcout_ << "    Newton " << std::setw(2) << k << ": |R| = " << std::scientific
              << std::setprecision(3) << r << ", |du| = " << last_correction << std::defaultfloat
@@ -403,12 +408,34 @@ NewtonResult CosseratProblem::solve_step(double t) {
       result.failure = std::string("linear solver failed: ") + e.what();
       return result;
     }
-    solution_ += increment_;
-    last_correction = increment_.l2_norm();
+    // Backtracking on |R| from the second iteration on (the first carries the boundary values
+    // and is taken whole): halve the correction while it does not lower the residual.
+    base = solution_;
+    double alpha = 1;
+    for (unsigned int cut = 0;; ++cut) {
+      solution_ = base;
+      solution_.add(alpha, increment_);
+      solution_ghosted_ = solution_;
+      if (k == 0 || newton_.line_search_steps == 0)
+        break;
+      if (!evaluate_model(failure)) {
+        result.failure =
+            "constitutive failure in Newton iteration " + std::to_string(k + 1) + ": " + failure;
+        return result;
+      }
+      assemble_system(true, zero_constraints_);
+      assembled = true;
+      const double r_new = residual_.l2_norm();
+      if ((std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r) ||
+          cut == newton_.line_search_steps)
+        break;
+      alpha *= 0.5;
+      ++result.line_search_cuts;
+    }
+    last_correction = alpha * increment_.l2_norm();
     change = solution_;
     change -= converged_solution_;
     step_change = change.l2_norm();
-    solution_ghosted_ = solution_;
   }
 }
 

@@ -40,6 +40,11 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "iteration [-].");
   prm.declare_entry("Divergence factor", "1e4", Patterns::Double(1.0, 1e300),
                     "The iteration is declared divergent when |R_k| > this * |R_0| [-].");
+  prm.declare_entry("Line search steps", "6", Patterns::Integer(0, 30),
+                    "Halvings of a Newton correction (after the first iteration of a step) "
+                    "while it does not lower |R|; the smallest one is taken if none does. A "
+                    "response with kinks (contacts of an REV that open or close) otherwise "
+                    "makes Newton cycle between two iterates. 0: full corrections [-].");
   prm.leave_subsection();
 }
 
@@ -51,6 +56,7 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   increment_tolerance = prm.get_double("Increment tolerance");
   linear_tolerance = prm.get_double("Linear step tolerance");
   divergence_factor = prm.get_double("Divergence factor");
+  line_search_steps = prm.get_integer("Line search steps");
   prm.leave_subsection();
 }
 

@@ -1,5 +1,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <cosmic/micro/static_equilibrium.h>
 #include <limits>
@@ -25,6 +26,7 @@ StaticEquilibrium::StaticEquilibrium(const StaticContacts& contacts,
   check(constraints.dofs() == contacts.dofs(), "constraints and contacts differ in their dofs");
   check(length > 0.0, "the length scale must be > 0");
   check(params_.tolerance > 0.0, "tolerance must be > 0");
+  check(params_.step_tolerance > 0.0, "step_tolerance must be > 0");
   check(params_.max_iterations >= 1, "max_iterations must be >= 1");
   check(params_.max_halvings >= 0, "max_halvings must be >= 0");
   check(params_.regularization >= 0.0, "regularization must be >= 0");
@@ -44,7 +46,7 @@ double StaticEquilibrium::measure(const Eigen::VectorXd& rz) const {
                                          : std::numeric_limits<double>::infinity();
 }
 
-void StaticEquilibrium::assemble() {
+void StaticEquilibrium::assemble(double regularization) {
   const int n = contacts_.dofs();
   const Eigen::SparseMatrix<double>& Z = constraints_.Z();
   // Scaled (rotations as lengths, see the header) and regularized: mu on the diagonal.
@@ -55,7 +57,7 @@ void StaticEquilibrium::assemble() {
       mean += M.coeff(k, k);
     mean = nm > 0 ? mean / static_cast<double>(nm) : 0.0;
     zero_modes_ = 0;
-    const double mu = params_.regularization * (mean > 0.0 ? mean : 1.0);
+    const double mu = regularization * (mean > 0.0 ? mean : 1.0);
     for (Eigen::Index k = 0; k < nm; ++k) {
       zero_modes_ += !(std::abs(M.coeff(k, k)) > 1e-12 * std::abs(mean));
       M.coeffRef(k, k) += mu;
@@ -99,34 +101,73 @@ bool StaticEquilibrium::factorize() {
   return d.size() == 0 || (d.minCoeff() > 1e-15 * d.maxCoeff() && std::isfinite(d.sum()));
 }
 
+double StaticEquilibrium::start(Eigen::VectorXd& q, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+                                Eigen::VectorXd& rz) {
+  z = constraints_.masters_of(q);
+  q = constraints_.expand(z, b);
+  contacts_.evaluate(q, true, state_);
+  rz = constraints_.Z().transpose() * state_.resultant;
+  return measure(rz);
+}
+
 StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::VectorXd& b) {
   check(q.size() == contacts_.dofs(), "the configuration has the wrong size");
   check(b.size() == constraints_.equations(), "the right-hand side has the wrong size");
   StaticSolverReport rep;
   const Eigen::SparseMatrix<double>& Z = constraints_.Z();
-  Eigen::VectorXd z = constraints_.masters_of(q);
-  q = constraints_.expand(z, b);
-  contacts_.evaluate(q, true, state_);
-  Eigen::VectorXd rz = Z.transpose() * state_.resultant;
-  double meas = measure(rz);
+  Eigen::VectorXd z, rz;
+  double meas = start(q, b, z, rz);
   StaticContactState trial;
   const auto overlap_ok = [&](const StaticContactState& s) {
     return s.max_overlap_ratio <= params_.max_overlap_ratio;
   };
   bool failed = !overlap_ok(state_) || !std::isfinite(meas);
+  bool factorized = false; // Kr_ is the stiffness at the current iterate
   while (!failed) {
-    if (meas <= params_.tolerance) {
-      rep.converged = true;
-      break;
-    }
-    if (rep.iterations == params_.max_iterations)
-      break;
-    assemble();
+    if (rep.iterations == params_.max_iterations && meas > params_.tolerance)
+      break; // (within the tolerance, the block below ends the iteration)
+    assemble(params_.regularization);
     if (!factorize())
       break;
+    factorized = true;
     const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
     const Eigen::VectorXd dz =
         scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
+    if (meas <= params_.tolerance) {
+      // Small forces are not enough along a soft mode: the next correction must be small too
+      // (it costs no factorization, the converged state needs this one anyway). Best effort:
+      // the full correction is taken if the forces stay within the tolerance; if they do not
+      // (round-off), or the iterations are spent, the state is kept as converged.
+      double step = 0;
+      for (int m = 0; m < static_cast<int>(dz.size()); ++m)
+        step = std::max(step, std::abs(dz(m)) / scale_(m)); // l theta for a rotation
+      bool refined = false;
+      if (step > params_.step_tolerance * length_ && rep.iterations < params_.max_iterations) {
+        const Eigen::VectorXd zt = z + dz;
+        const Eigen::VectorXd qt = constraints_.expand(zt, b);
+        contacts_.evaluate(qt, true, trial);
+        const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
+        std::swap(state_, trial);
+        const double mt = measure(rt);
+        refined = overlap_ok(state_) && mt <= params_.tolerance;
+        if (refined) {
+          z = zt;
+          q = qt;
+          rz = rt;
+          meas = mt;
+          factorized = false;
+          ++rep.iterations;
+        } else {
+          std::swap(state_, trial);
+        }
+      }
+      if (!refined) {
+        rep.converged = true;
+        break;
+      }
+      continue;
+    }
+    factorized = false;
     double alpha = 1.0;
     bool accepted = false;
     for (int h = 0; h <= params_.max_halvings; ++h) {
@@ -155,11 +196,14 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
   rep.residual_ratio = meas;
   if (!rep.converged)
     return rep;
-  // The stiffness of the converged state: stability and, later, the sensitivities.
-  assemble();
+  // The stiffness of the converged state (factorized above): stability and, later, the
+  // sensitivities.
+  if (!factorized) {
+    assemble(params_.regularization);
+    if (!factorize())
+      return rep;
+  }
   rep.zero_modes = zero_modes_;
-  if (!factorize())
-    return rep;
   if (sparse_) {
     Eigen::SparseMatrix<double> S = Kr_sparse_;
     S = 0.5 * (S + Eigen::SparseMatrix<double>(S.transpose()));
@@ -178,6 +222,50 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
   }
   rep.stable = rep.min_pivot_ratio > 0.0;
   return rep;
+}
+
+int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations) {
+  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
+  Eigen::VectorXd z, rz;
+  double meas = start(q, b, z, rz);
+  // Pseudo-transient continuation: (K + tau mean(diag) I) dz = r, tau adapted to the progress
+  // (switched evolution relaxation); a large tau is a short, heavily damped time step.
+  double tau = 1e-2;
+  const double max_step = 0.05 * length_;
+  StaticContactState trial;
+  int it = 0;
+  for (; it < max_iterations && std::isfinite(meas) && meas > params_.tolerance; ++it) {
+    assemble(tau);
+    if (!factorize()) {
+      tau *= 10;
+      continue;
+    }
+    const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
+    Eigen::VectorXd dz =
+        scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
+    double step = 0;
+    for (Eigen::Index m = 0; m < dz.size(); ++m)
+      step = std::max(step, std::abs(dz(m)) / scale_(m));
+    if (step > max_step)
+      dz *= max_step / step;
+    const Eigen::VectorXd zt = z + dz;
+    const Eigen::VectorXd qt = constraints_.expand(zt, b);
+    contacts_.evaluate(qt, true, trial);
+    const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
+    std::swap(state_, trial);
+    const double mt = measure(rt);
+    if (!(state_.max_overlap_ratio <= params_.max_overlap_ratio) || !std::isfinite(mt)) {
+      std::swap(state_, trial);
+      tau *= 10;
+      continue;
+    }
+    tau = std::clamp(tau * mt / meas, 1e-8, 1e4);
+    z = zt;
+    q = qt;
+    rz = rt;
+    meas = mt;
+  }
+  return it;
 }
 
 void StaticEquilibrium::sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd& dq,

@@ -6,6 +6,7 @@ add_executable(test_coupling
   test_member_counts.cc
   test_rev_study.cc
   test_rev_material_point.cc
+  test_rev_boundary_constraints.cc
 )
 target_link_libraries(test_coupling PRIVATE cosmic::coupling GTest::gtest_main cosmic::warnings)
 gtest_discover_tests(test_coupling DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")

@@ -3,6 +3,7 @@
 // raises the pressure, trial/commit/revert keep the history, the finite-difference tangent
 // predicts the response to a further increment, bad input is refused.
 #include "relaxed_packing.h"
+#include "rev_tangent_expect.h"
 
 #include <cmath>
 #include <cosmic/coupling/homogenization.h>
@@ -18,14 +19,9 @@ using micro::Vec2;
 
 namespace {
 
-struct Rev5 {
-  int basis;
-  double radius;
-};
-
+using test::Rev5;
 Rev5 rev5() {
-  const auto& p = test::relaxed_packing();
-  return {micro::central_grain(p.sample), 2.5 * p.mean_diameter};
+  return test::central_rev5();
 }
 
 } // namespace
@@ -211,12 +207,7 @@ double relative_difference(const coupling::RevResult& a, const coupling::RevResu
   return std::max(st, sm);
 }
 
-CosseratKinematics mixed_increment(double d) {
-  CosseratKinematics k;
-  k.strain << 0.5e-4, 0.2e-4, -0.1e-4, -1e-4;
-  k.curvature = Vec2(1e-4, -2e-4) / d;
-  return k;
-}
+using test::mixed_increment;
 
 } // namespace
 
@@ -245,58 +236,16 @@ TEST(RevMaterialPointNewton, EqualsTheDampedDynamics) {
   }
 }
 
-namespace {
-
-void expect_condensed_tangent_equals_differences(coupling::RevStressDefinition definition) {
-  const auto& p = test::relaxed_packing();
-  const Rev5 r = rev5();
-  coupling::RevMaterialParameters params;
-  params.stress = definition;
-  RevMaterialPoint point(p.sample, r.basis, r.radius, params);
-  const CosseratKinematics k = mixed_increment(p.mean_diameter);
-  point.evaluate(k);
-  point.commit();
-  // At a committed state with the mixed increment applied once more.
-  CosseratKinematics k2 = k;
-  k2.strain *= 2;
-  k2.curvature *= 2;
-  const auto res = point.evaluate(k2, true);
-  ASSERT_TRUE(res.condensed_tangent);
-  const Eigen::Matrix<double, 6, 6> C = res.tangent;
-  for (int c = 0; c < 6; ++c) {
-    const double h = c < 4 ? 1e-7 : 1e-7 / p.mean_diameter;
-    CosseratKinematics kp = k2, km = k2;
-    if (c < 4) {
-      kp.strain(c / 2, c % 2) += h;
-      km.strain(c / 2, c % 2) -= h;
-    } else {
-      kp.curvature(c - 4) += h;
-      km.curvature(c - 4) -= h;
-    }
-    const auto rp = point.evaluate(kp);
-    ASSERT_EQ(rp.path, coupling::RevSolvePath::newton);
-    const Eigen::Matrix<double, 6, 1> fp = components(rp.average);
-    const Eigen::Matrix<double, 6, 1> fm = components(point.evaluate(km).average);
-    const Eigen::Matrix<double, 6, 1> fd = (fp - fm) / (2 * h);
-    // Per column, stress rows and couple rows each relative to the column's own size.
-    EXPECT_LT((C.col(c).head<4>() - fd.head<4>()).norm(), 1e-2 * fd.head<4>().norm())
-        << "column " << c << "\ncondensed " << C.col(c).transpose() << "\ndifferences "
-        << fd.transpose();
-    EXPECT_LT((C.col(c).tail<2>() - fd.tail<2>()).norm(),
-              1e-2 * fd.tail<2>().norm() + 1e-6 * fd.head<4>().norm() * p.mean_diameter)
-        << "column " << c << "\ncondensed " << C.col(c).transpose() << "\ndifferences "
-        << fd.transpose();
-  }
-}
-
-} // namespace
-
 TEST(RevMaterialPointNewton, CondensedTangentEqualsCentralDifferences) {
-  expect_condensed_tangent_equals_differences(coupling::RevStressDefinition::boundary);
+  coupling::RevMaterialParameters params;
+  params.stress = coupling::RevStressDefinition::boundary;
+  test::expect_condensed_tangent_equals_differences(params);
 }
 
 TEST(RevMaterialPointNewton, CondensedTangentOfTheRimHalfStressEqualsCentralDifferences) {
-  expect_condensed_tangent_equals_differences(coupling::RevStressDefinition::rim_half);
+  coupling::RevMaterialParameters params;
+  params.stress = coupling::RevStressDefinition::rim_half;
+  test::expect_condensed_tangent_equals_differences(params);
 }
 
 TEST(RevMaterialPointNewton, RimHalfStressRemovesTheVolumeBias) {
@@ -323,12 +272,24 @@ TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically)
   const auto& p = test::relaxed_packing();
   const Rev5 r = rev5();
   // Any grain motion counts as "too far": Newton's result is refused, the dynamics take over
-  // and their end state cannot be polished either.
+  // and their end state cannot be polished either; the continuation, which has no move limit,
+  // then reaches the equilibrium with a condensed tangent.
   coupling::RevMaterialParameters forced;
   forced.max_grain_move = 1e-14;
   forced.unbalanced_tolerance = 1e-8;
-  RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
   const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  {
+    RevMaterialPoint relaxed(p.sample, r.basis, r.radius, forced);
+    const auto& x = relaxed.evaluate(k, true);
+    EXPECT_TRUE(x.fallback);
+    EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
+    EXPECT_TRUE(x.condensed_tangent);
+    EXPECT_LT(x.newton_residual, 1e-9);
+    EXPECT_LT(x.unbalanced_force_ratio, 1e-8);
+  }
+  // Without the continuation: the dynamics' state and the finite-difference tangent.
+  forced.relaxed_fallback = false;
+  RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
   const auto a = point.evaluate(k, true);
   EXPECT_TRUE(a.fallback);
   EXPECT_EQ(a.path, coupling::RevSolvePath::dynamic);

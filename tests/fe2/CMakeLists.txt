@@ -29,6 +29,21 @@ add_test(NAME app.fe2_biaxial.small_response
 set_tests_properties(app.fe2_biaxial.small_response PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
+# The small run with the periodic REV constraint P (1 rank): confined first row, compressed
+# later rows (the 1-rank file is compared with itself).
+file(WRITE ${work}/periodic.prm "include ${small}\nsubsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n end\nend\nsubsection Output\n set Directory = output/fe2_small_periodic\nend\n")
+add_test(NAME app.fe2_biaxial.small_periodic
+         COMMAND $<TARGET_FILE:fe2_biaxial> ${work}/periodic.prm --overwrite
+         WORKING_DIRECTORY ${work})
+set_tests_properties(app.fe2_biaxial.small_periodic PROPERTIES ENVIRONMENT "${_fe2_env}"
+                     FIXTURES_SETUP fe2_small_periodic TIMEOUT 300)
+add_test(NAME app.fe2_biaxial.small_periodic_response
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_response.py
+                 ${work}/output/fe2_small_periodic/response.csv
+                 ${work}/output/fe2_small_periodic/response.csv 1e5)
+set_tests_properties(app.fe2_biaxial.small_periodic_response PROPERTIES
+                     FIXTURES_REQUIRED fe2_small_periodic)
+
 # Bad input is refused by name, with a non-zero exit.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/../apps/expect_failure.sh)
 function(fe2_bad_prm name text)
@@ -42,6 +57,8 @@ fe2_bad_prm(rev_size "Material model/Dem rev/REV size"
             "subsection Material model\n subsection Dem rev\n  set REV size = 2\n end\nend")
 fe2_bad_prm(dem_grains "DEM/Specimen/Number of grains"
             "subsection DEM\n subsection Specimen\n  set Number of grains = 0\n end\nend")
+fe2_bad_prm(periodic_dynamic "Material model/Dem rev/Boundary constraint"
+            "subsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Solver = dynamic\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
 add_test(NAME app.fe2_biaxial.refuses.missing_file
          COMMAND ${expect} "no_such.prm" 1 $<TARGET_FILE:fe2_biaxial> ${work}/no_such.prm)

@@ -88,7 +88,8 @@ TEST(DemRevModel, TangentPassesTheMacroFiniteDifferenceCheck) {
   std::vector<macro::Point<2>> x;
   for (int k = -1; k <= 1; ++k)
     x.push_back(macro::Point<2>(s.position(basis).x() + k * 2e-3, s.position(basis).y()));
-  auto m = model(1, coupling::RevStressDefinition::rim_half, 1e-12);
+  // A tight REV tolerance for sharp differences; at 1e-12 Newton meets round-off and falls back.
+  auto m = model(1, coupling::RevStressDefinition::rim_half, 1e-11);
   m.initialize(x);
   const auto in = inputs(x, 0.4e-4, -1e-4, 0.2e-4);
   const auto res = macro::check_tangent(m, in, 1e-7, 1e-3);

@@ -62,6 +62,16 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "<T> of an REV: rim half (the boundary formula with the contacts between two "
                     "boundary particles counted half, free of the V_R bias, docs/method.md 5.2) | "
                     "boundary (the seed's (61)).");
+  prm.declare_entry("Boundary constraint", "affine", P::Selection("affine|periodic|minimal"),
+                    "How the boundary particles of an REV follow gamma and kappa (docs/method.md "
+                    "5.3): affine (D, the seed's: held on the affine field, the stiff bound) | "
+                    "periodic (P: opposite particles share their fluctuations) | minimal (T: "
+                    "only the least-squares fit of the boundary motion is prescribed, the soft "
+                    "bound). periodic and minimal need Solver = newton.");
+  prm.declare_entry("Max substeps", "16", P::Integer(),
+                    "periodic and minimal: an increment the REV's Newton cannot take is split "
+                    "into up to this many substeps before the point fails (and the macro step "
+                    "is cut back), >= 1.");
   prm.declare_entry("Threads", "1", P::Integer(),
                     "OpenMP threads per MPI rank for the REVs of the rank, >= 1.");
 }
@@ -82,6 +92,14 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.unbalanced_tolerance > 0, "Relaxation tolerance", "must be > 0");
   r.stress = prm.get("Stress definition") == "boundary" ? coupling::RevStressDefinition::boundary
                                                         : coupling::RevStressDefinition::rim_half;
+  const std::string boundary = prm.get("Boundary constraint");
+  r.boundary = boundary == "periodic"  ? coupling::RevBoundary::periodic
+               : boundary == "minimal" ? coupling::RevBoundary::minimal
+                                       : coupling::RevBoundary::affine;
+  check(r.boundary == coupling::RevBoundary::affine || r.solver == coupling::RevSolver::newton,
+        "Boundary constraint", boundary + " needs Solver = newton");
+  r.max_substeps = prm.get_integer("Max substeps");
+  check(r.max_substeps >= 1, "Max substeps", "must be >= 1");
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
   set_parameters(n, r, threads);

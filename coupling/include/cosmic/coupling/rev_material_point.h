@@ -6,13 +6,13 @@
 ///
 /// - Members: the grains whose centres lie within `radius` of the basis grain's centre in the
 ///   source state (REV_n: radius = n d / 2). Boundary particles: the members that touch a
-///   non-member or a wall in the source state. They are held kinematically; the interior
-///   members are free.
-/// - Kinematics (total, from the source state): boundary particle p at X^p (its source centre
-///   relative to the basis grain's) gets the displacement u^p = gamma X^p and the rotation
-///   theta^p = kappa . X^p. gamma_ij = u_i,j + eps_ij3 phi is the non-symmetric strain, kappa_j
-///   = phi,j the curvature (docs/method.md section 4). A rigid rotation changes neither, so
-///   driving with gamma and kappa alone is enough.
+///   non-member or a wall in the source state. They follow the macro kinematics through the
+///   boundary constraint (RevBoundary: D, P or T); the interior members are free.
+/// - Kinematics (total, from the source state): under D, boundary particle p at X^p (its source
+///   centre relative to the basis grain's) gets the displacement u^p = gamma X^p and the
+///   rotation theta^p = kappa . X^p; P and T constrain only the fluctuations about it. gamma_ij =
+///   u_i,j + eps_ij3 phi is the non-symmetric strain, kappa_j = phi,j the curvature (docs/method.md
+///   section 4). A rigid rotation changes neither, so driving with gamma and kappa alone is enough.
 /// - Response: the reactions that hold the boundary particles are f^(i) (49) and mbar^(i) (51);
 ///   <T>, <m> and V_R as the Homogenizer computes them (homogenization.h), once the interior is
 ///   in equilibrium. At zero drive the REV returns the source state's averages (the prestress
@@ -23,7 +23,10 @@
 ///     increment. Its result is used if Newton converges, the equilibrium is stable (the
 ///     symmetric part of the free-grain stiffness is positive definite) and no grain moved more
 ///     than `max_grain_move` mean diameters from the predictor. Otherwise it falls back to the
-///     damped dynamics below, and polishes their end state with Newton.
+///     damped dynamics below, and polishes their end state with Newton; if that fails, a
+///     pseudo-transient continuation and Newton without the move limit try once more (path
+///     `relaxed`). P and T, which the dynamics cannot hold, take substeps and then the
+///     continuation instead.
 ///   - `dynamic`: the boundary particles move at constant speed over `ramp_steps` DEM steps,
 ///     then the interior relaxes (viscous background damping) until the unbalanced force ratio
 ///     is below `unbalanced_tolerance`.
@@ -47,6 +50,7 @@
 #include <cosmic/micro/static_equilibrium.h>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace cosmic::coupling {
@@ -65,9 +69,30 @@ enum class RevSolvePath {
   newton,           ///< static Newton from the predictor
   dynamic,          ///< damped dynamics (solver `dynamic`, or a fallback Newton could not polish)
   dynamic_polished, ///< fallback: damped dynamics, then Newton from their end state
+  relaxed,          ///< fallback: pseudo-transient continuation, then Newton (no move limit)
 };
 
 const char* to_string(RevSolvePath p);
+
+/// How the boundary particles follow the macro kinematics (docs/method.md section 5.3). With
+/// w^p = x^p - (x_R + X^p + gamma X^p) the fluctuation of boundary particle p and
+/// omega^p = theta^p - kappa . X^p that of its rotation:
+enum class RevBoundary {
+  /// D, the seed's drive: w^p = 0 and omega^p = 0 for every boundary particle (the stiff bound).
+  affine,
+  /// P: opposite boundary particles are paired (by their angle about the boundary's centroid,
+  /// greedily, mismatch below 45 degrees) and share their fluctuations, w^p = w^q and omega^p =
+  /// omega^q; the unpaired ones are held as in D, and if none is, the mean of w and of omega
+  /// over the boundary is zero.
+  periodic,
+  /// T, minimal kinematic conditions (the soft bound): the boundary particles are free but for
+  /// sum_p w^p = 0, sum_p w^p (X^p - Xbar)^T = 0, sum_p omega^p = 0 and sum_p omega^p (X^p -
+  /// Xbar) = 0: the least-squares fit of their displacements is gamma, that of their rotations
+  /// kappa. The reactions are then affine in X^p (uniform tractions, to first order).
+  minimal,
+};
+
+const char* to_string(RevBoundary b);
 
 /// Which volume average <T> is (docs/method.md section 5.2).
 enum class RevStressDefinition {
@@ -87,6 +112,18 @@ struct RevMaterialParameters {
   /// [mean grain diameters; a rotation counts as its arc at the grain's equal-area radius], > 0
   double max_grain_move = 0.25;
   RevStressDefinition stress = RevStressDefinition::boundary;
+  /// D, P or T; P and T need the newton solver (the dynamics can only hold the boundary).
+  RevBoundary boundary = RevBoundary::affine;
+  /// P and T, which have no dynamic fallback: an increment Newton cannot take is split into 2,
+  /// 4, ... up to this many equal substeps, each from the last, before the REV gives up, >= 1.
+  int max_substeps = 16;
+  /// P and T, when the substeps fail too: iterations of the pseudo-transient continuation
+  /// (micro::StaticEquilibrium::relax) from the predictor, then Newton without the move limit;
+  /// the point fails if that ends unconverged or unstable, >= 1.
+  int max_relaxation_iterations = 3000;
+  /// D: after the dynamics, if Newton cannot polish their end state, try the continuation and
+  /// Newton without the move limit before the finite-difference tangent.
+  bool relaxed_fallback = true;
   int ramp_steps = 200;               ///< steps over which a kinematic increment is applied, >= 1
   double unbalanced_tolerance = 1e-6; ///< relaxed: unbalanced force ratio below this, > 0
   int check_interval = 50;            ///< steps between equilibrium checks, >= 1
@@ -111,11 +148,12 @@ struct RevMaterialResponse {
   double unbalanced_force_ratio = 0;         ///< at the end of the relaxation of the trial state
   bool converged = false;                    ///< the trial state relaxed below the tolerance
   RevSolvePath path = RevSolvePath::dynamic; ///< how the equilibrium was found
-  bool fallback = false;                     ///< Newton was tried and the dynamics took over
-  int newton_iterations = 0;      ///< all Newton iterations of this evaluation (polish included)
-  int zero_modes = 0;             ///< regularized zero-stiffness dofs (rattlers) at the equilibrium
-  double newton_residual = 0;     ///< Newton's residual ratio at its end (docs/method.md section 6)
+  bool fallback = false;      ///< the first Newton failed and another path took over (or none did)
+  int newton_iterations = 0;  ///< all Newton iterations of this evaluation (polish included)
+  int zero_modes = 0;         ///< regularized zero-stiffness dofs (rattlers) at the equilibrium
+  double newton_residual = 0; ///< Newton's residual ratio at its end (docs/method.md section 6)
   bool condensed_tangent = false; ///< the tangent is the condensed one (else finite differences)
+  int substeps = 1;               ///< P and T: the substeps Newton needed
 };
 
 class RevMaterialPoint {
@@ -140,6 +178,12 @@ public:
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
 
   int members() const { return committed_.size(); }
+  RevBoundary boundary() const { return params_.boundary; }
+  /// P: the pairs of boundary particles that share their fluctuations (REV grain ids).
+  const std::vector<std::pair<int, int>>& periodic_pairs() const { return pairs_; }
+  /// How well the trial state (after evaluate) satisfies its boundary constraints: the largest
+  /// |sum a q - b| / max(1, |b|) (micro::DofConstraints::violation) [m, rad].
+  double constraint_violation() const;
   int boundary_particles() const { return static_cast<int>(boundary_.size()); }
   double mean_diameter() const { return mean_diameter_; }
   const CosseratKinematics& committed_kinematics() const { return committed_kinematics_; }
@@ -154,8 +198,13 @@ private:
   /// true if the result is usable (converged, stable, within max_grain_move).
   bool newton(Eigen::VectorXd& q, const CosseratKinematics& to, micro::StaticEquilibrium& solver,
               micro::StaticSolverReport& report) const;
+  /// Builds constraints_, constraint_offsets_ and constraint_rates_ for params_.boundary.
+  void build_constraints();
   /// The right-hand sides of the boundary constraints for the kinematics k.
   Eigen::VectorXd constraint_values(const CosseratKinematics& k) const;
+  /// Moves q by the affine motion of the increment from `from` to `to`.
+  void predict(Eigen::VectorXd& q, const CosseratKinematics& from,
+               const CosseratKinematics& to) const;
   void apply(micro::Sample& s, const Eigen::VectorXd& q) const;
   RevResult average(const micro::Sample& s) const;
   /// rim_half: the correction of <T> for the contacts between boundary particles, -(1/2V_R)
@@ -176,10 +225,13 @@ private:
   double mean_diameter_ = 0;
   RevMaterialResponse response_;
   // The static solver's view of the REV: contact law at rest, boundary constraints and their
-  // derivatives d b / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
+  // derivatives d b / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2): b = offsets +
+  // rates (gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
   micro::StaticContacts contacts_;
   micro::DofConstraints constraints_;
+  Eigen::VectorXd constraint_offsets_;
   Eigen::MatrixXd constraint_rates_;
+  std::vector<std::pair<int, int>> pairs_; ///< P: paired boundary particles (REV grain ids)
 };
 
 } // namespace cosmic::coupling

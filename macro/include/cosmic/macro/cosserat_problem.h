@@ -28,6 +28,7 @@
 #include <deal.II/lac/petsc_vector.h>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace cosmic::macro {
 
@@ -38,7 +39,9 @@ struct NewtonResult {
   unsigned int linear_iterations = 0; ///< Krylov iterations summed over the step
   double initial_residual = 0;
   double final_residual = 0;
-  std::string failure; ///< why it did not converge (empty if converged)
+  unsigned int line_search_cuts = 0; ///< halvings of corrections, summed over the step
+  std::vector<double> residuals;     ///< |R_k| of every iteration k (the rate is visible)
+  std::string failure;               ///< why it did not converge (empty if converged)
 };
 
 /// Wall-clock seconds (this rank) spent in each phase, summed over the life of the problem.

@@ -21,11 +21,12 @@ struct FiniteElementParameters {
 /// `subsection Newton`: convergence of the Newton-Raphson iteration of one load step.
 struct NewtonParameters {
   unsigned int max_iterations = 15;
-  double residual_tolerance = 1e-8;  ///< |R_k| <= tol |R_0| ...
-  double absolute_residual = 1e-14;  ///< ... or |R_k| <= this
-  double increment_tolerance = 1e-6; ///< and |du_k| <= tol |Delta u of the step|
-  double linear_tolerance = 1e-9;    ///< |R_k| <= this |R_0| alone is enough ("linear step")
-  double divergence_factor = 1e4;    ///< |R_k| > this |R_0| means divergence
+  double residual_tolerance = 1e-8;   ///< |R_k| <= tol |R_0| ...
+  double absolute_residual = 1e-14;   ///< ... or |R_k| <= this
+  double increment_tolerance = 1e-6;  ///< and |du_k| <= tol |Delta u of the step|
+  double linear_tolerance = 1e-9;     ///< |R_k| <= this |R_0| alone is enough ("linear step")
+  double divergence_factor = 1e4;     ///< |R_k| > this |R_0| means divergence
+  unsigned int line_search_steps = 6; ///< halvings of a correction that raises |R| (0: none)
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
 };

@@ -30,7 +30,11 @@
 namespace cosmic::micro {
 
 struct StaticSolverParameters {
-  double tolerance = 1e-9;       ///< max(|F|, |M|/l) over masters / mean contact force, > 0
+  double tolerance = 1e-9; ///< max(|F|, |M|/l) over masters / mean contact force, > 0
+  /// ... and the next Newton correction max(|dx|, l |dtheta|) below this times l, > 0: small
+  /// forces alone leave a soft mode (a pair of periodic particles, a grain with two contacts)
+  /// undetermined, and with it the response and its tangent.
+  double step_tolerance = 1e-8;
   int max_iterations = 25;       ///< Newton iterations, >= 1
   int max_halvings = 12;         ///< line-search halvings per iteration, >= 0
   double regularization = 1e-10; ///< mu relative to the mean scaled diagonal, >= 0
@@ -59,6 +63,13 @@ public:
   /// q is the last iterate on return. Afterwards state() is the contact state at q.
   StaticSolverReport solve(Eigen::VectorXd& q, const Eigen::VectorXd& b);
 
+  /// Pseudo-transient continuation from q towards an equilibrium for b: damped steps
+  /// (K + tau I) dz = r with tau adapted to the progress, each at most 0.05 length in every
+  /// dof, until the forces are within the tolerance or `max_iterations`. It follows an
+  /// unstable state down to a stable one, as the damped dynamics do; solve() then verifies and
+  /// polishes. Returns the iterations taken; q is the last iterate.
+  int relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations);
+
   /// After a converged solve: for p columns of db/dparameters (m x p), dq (n x p) and the
   /// constraint forces' dR (n x p), from the factorization of the last state.
   void sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd& dq, Eigen::MatrixXd& dR) const;
@@ -69,8 +80,11 @@ public:
 
 private:
   double measure(const Eigen::VectorXd& rz) const;
-  void assemble();  ///< K, Kr (regularized), from state_
-  bool factorize(); ///< LU of Kr; false if singular
+  /// Projects q on the constraints for b; z its masters, rz = Z^T r, returns measure(rz).
+  double start(Eigen::VectorXd& q, const Eigen::VectorXd& b, Eigen::VectorXd& z,
+               Eigen::VectorXd& rz);
+  void assemble(double regularization); ///< K, Kr (regularized by mu), from state_
+  bool factorize();                     ///< LU of Kr; false if singular
 
   const StaticContacts& contacts_;
   const DofConstraints& constraints_;

@@ -1,0 +1,311 @@
+// rev_constraint_study: REV material points under the boundary constraints D (affine), P
+// (periodic) and T (minimal) on the homogeneous path of the biaxial test, against the pure-DEM
+// curve (docs/fe2.md, "Which REV").
+//
+//   rev_constraint_study [--input DIR] [--sizes 5,9,19] [--count K] [--final E]
+//                        [--increments N] [--output FILE] [--threads T]
+//
+// DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm, its consolidated
+// state snapshots/snapshot_0000.bin and its response.csv. For each size n, about K (default 12)
+// basis grains spread over the specimen (at least one REV radius from the walls) carry REV_n
+// material points. Each is driven in N (default 100) equal increments of gamma22 to -E (default
+// 0.05), with gamma11 adjusted in every increment (Newton on the REV's own tangent) until
+// <T>11 = -p, as the side walls of the DEM hold it, and gamma12 = gamma21 = kappa = 0: the
+// path a homogeneous macro state asks of its material points. <T> is the rim-half average (the
+// FE2 default). Writes FILE (default DIR/../rev_constraints.csv): one row per size, constraint
+// and increment with the means over the points that still have an equilibrium. Prints the
+// summary table: secant stiffness at -0.1 %, peak -T22 and its strain, T22 at -1, -2 and -5 %,
+// eps_v at the peak and at the end, failed points and the cost per evaluation; the DEM's row
+// from its response.csv.
+#include "../dem/biaxial_parameters.h"
+#include "cli.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cosmic/coupling/basis_particles.h>
+#include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/micro/snapshot_io.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace {
+
+using namespace cosmic;
+
+struct Curve {
+  std::vector<double> eps22, eps11, eps_v, T22;
+};
+
+/// The summary of a -T22(-eps22) curve.
+struct Summary {
+  double secant = 0, peak = 0, peak_strain = 0, at1 = 0, at2 = 0, at5 = 0, ev_peak = 0,
+         ev_end = 0;
+};
+
+double at_strain(const Curve& c, double e) {
+  for (std::size_t i = 1; i < c.eps22.size(); ++i)
+    if (-c.eps22[i] >= e) {
+      const double s = (e + c.eps22[i - 1]) / (c.eps22[i - 1] - c.eps22[i]);
+      return c.T22[i - 1] + s * (c.T22[i] - c.T22[i - 1]);
+    }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+Summary summarize(const Curve& c) {
+  Summary s;
+  if (c.eps22.size() < 2)
+    return s;
+  s.secant = (at_strain(c, 1e-3) - c.T22[0]) / -1e-3;
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < c.T22.size(); ++i)
+    if (c.T22[i] < c.T22[peak])
+      peak = i;
+  s.peak = -c.T22[peak];
+  s.peak_strain = -c.eps22[peak];
+  s.ev_peak = c.eps_v[peak];
+  s.ev_end = c.eps_v.back();
+  s.at1 = at_strain(c, 0.01);
+  s.at2 = at_strain(c, 0.02);
+  s.at5 = at_strain(c, 0.05);
+  return s;
+}
+
+Curve read_dem_curve(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  {
+    std::stringstream h(line);
+    for (std::string f; std::getline(h, f, ',');)
+      names.push_back(f);
+  }
+  const auto column = [&](const std::string& n) {
+    const auto it = std::find(names.begin(), names.end(), n);
+    if (it == names.end())
+      throw std::runtime_error(path + " has no column '" + n + "'");
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  const std::size_t e11 = column("eps11"), e22 = column("eps22"), ev = column("eps_v"),
+                    t22 = column("T22");
+  Curve c;
+  for (int row = 2; std::getline(in, line); ++row) {
+    std::vector<double> v;
+    std::stringstream r(line);
+    for (std::string f; std::getline(r, f, ',');) {
+      const auto x = apps::parse_number(f);
+      if (!x)
+        throw std::runtime_error(path + ":" + std::to_string(row) + ": '" + f +
+                                 "' is not a number");
+      v.push_back(*x);
+    }
+    if (v.size() != names.size())
+      throw std::runtime_error(path + ":" + std::to_string(row) + ": " +
+                               std::to_string(v.size()) + " fields for " +
+                               std::to_string(names.size()) + " columns");
+    c.eps11.push_back(v[e11]);
+    c.eps22.push_back(v[e22]);
+    c.eps_v.push_back(v[ev]);
+    c.T22.push_back(v[t22]);
+  }
+  return c;
+}
+
+struct PointPath {
+  Curve curve;
+  bool failed = false;
+  double seconds = 0;
+  long evaluations = 0;
+  std::string failure;
+};
+
+/// One REV on the mixed path; stops at the first increment without equilibrium.
+PointPath drive(const micro::Sample& source, int basis, double radius,
+                coupling::RevMaterialParameters params, double pressure, double final_strain,
+                int increments) {
+  PointPath out;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    coupling::RevMaterialPoint point(source, basis, radius, params);
+    coupling::CosseratKinematics k;
+    for (int i = 0; i <= increments; ++i) {
+      k.strain(1, 1) = -final_strain * i / increments;
+      const coupling::RevMaterialResponse* r = nullptr;
+      for (int it = 0; it < 8; ++it) {
+        r = &point.evaluate(k, true);
+        ++out.evaluations;
+        if (!r->converged)
+          throw std::runtime_error("no equilibrium at increment " + std::to_string(i));
+        const double miss = r->average.stress(0, 0) + pressure;
+        if (std::abs(miss) < 1e-3 * pressure)
+          break;
+        const double c11 = r->tangent(0, 0);
+        if (!(c11 > 0))
+          throw std::runtime_error("dT11/dgamma11 <= 0 at increment " + std::to_string(i));
+        k.strain(0, 0) -= miss / c11;
+      }
+      const auto& a = r->average;
+      out.curve.eps22.push_back(k.strain(1, 1));
+      out.curve.eps11.push_back(k.strain(0, 0));
+      out.curve.eps_v.push_back(k.strain(0, 0) + k.strain(1, 1));
+      out.curve.T22.push_back(a.stress(1, 1));
+      point.commit();
+    }
+  } catch (const std::exception& e) {
+    out.failed = true;
+    out.failure = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<long> parse_sizes(const std::string& list) {
+  std::vector<long> sizes;
+  std::stringstream s(list);
+  for (std::string f; std::getline(s, f, ',');) {
+    const auto v = apps::integer_option("--sizes", f, 3);
+    if (!v)
+      throw std::invalid_argument("--sizes: '" + list + "'");
+    if (std::find(sizes.begin(), sizes.end(), *v) != sizes.end())
+      throw std::invalid_argument("--sizes: " + f + " is listed twice");
+    sizes.push_back(*v);
+  }
+  return sizes;
+}
+
+void print_row(const char* name, const Summary& s, const std::string& extra) {
+  std::printf("%-14s %9.1f %9.1f %8.2f %9.1f %9.1f %9.1f %8.2f %8.2f  %s\n", name, s.secant / 1e6,
+              s.peak / 1e3, 100 * s.peak_strain, -s.at1 / 1e3, -s.at2 / 1e3, -s.at5 / 1e3,
+              100 * s.ev_peak, 100 * s.ev_end, extra.c_str());
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::string input = "output/dem_biaxial", output, sizes_arg = "5,9,19";
+  long count = 12, increments = 100, threads = 2;
+  double final_strain = 0.05;
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const bool has_value = a + 1 < argc;
+    if ((arg == "--input" || arg == "--output" || arg == "--sizes") && has_value) {
+      (arg == "--input" ? input : arg == "--output" ? output : sizes_arg) = argv[++a];
+      continue;
+    }
+    if ((arg == "--count" || arg == "--increments" || arg == "--threads") && has_value) {
+      const auto v = apps::integer_option(arg, argv[++a], 1);
+      if (!v)
+        return 1;
+      (arg == "--count" ? count : arg == "--increments" ? increments : threads) = *v;
+      continue;
+    }
+    if (arg == "--final" && has_value) {
+      const std::string v = argv[++a];
+      const auto x = apps::parse_number(v);
+      final_strain = x.value_or(0.0);
+      if (!x || !(final_strain > 0 && final_strain < 0.5)) {
+        std::cerr << "error: --final needs a strain in (0, 0.5), got '" << v << "'\n";
+        return 1;
+      }
+      continue;
+    }
+    std::cerr << "usage: " << argv[0]
+              << " [--input DIR] [--sizes 5,9,19] [--count K] [--final E] [--increments N]"
+                 " [--output FILE] [--threads T]\n";
+    return 1;
+  }
+  if (output.empty())
+    output = (std::filesystem::path(input).parent_path() / "rev_constraints.csv").string();
+  try {
+    const std::vector<long> sizes = parse_sizes(sizes_arg);
+    const micro::BiaxialParameters bp = apps::read_biaxial_run(input);
+    const auto ref = micro::read_snapshot(input + "/snapshots/snapshot_0000.bin");
+    const micro::Sample source = micro::sample_from_snapshot(bp, ref, true);
+    const Curve dem = read_dem_curve(input + "/response.csv");
+    const double d = source.mean_equal_area_diameter();
+    std::ofstream csv(output);
+    if (!csv)
+      throw std::runtime_error("cannot write " + output);
+    csv << "size,constraint,increment,points,eps22,eps11,eps_v,T22\n";
+    std::printf("Homogeneous biaxial path, <T>11 = -p = %.0f kPa, to eps22 = -%.1f %% in %ld "
+                "increments; means over the points\n",
+                -bp.pressure / 1e3, 100 * final_strain, increments);
+    std::printf("%-14s %9s %9s %8s %9s %9s %9s %8s %8s\n", "", "E0.1 MPa", "peak kPa",
+                "at %", "-T22 1%", "-T22 2%", "-T22 5%", "ev pk %", "ev end %");
+    print_row("DEM", summarize(dem), "(" + input + "/response.csv)");
+    const coupling::RevBoundary kinds[] = {coupling::RevBoundary::affine,
+                                           coupling::RevBoundary::periodic,
+                                           coupling::RevBoundary::minimal};
+    const char* labels[] = {"D", "P", "T"};
+    for (const long n : sizes) {
+      const double radius = 0.5 * static_cast<double>(n) * d;
+      const auto basis = coupling::select_basis_particles(ref.centre, ref.wall_position,
+                                                          static_cast<std::size_t>(count),
+                                                          radius + 0.5 * d);
+      if (basis.empty())
+        throw std::runtime_error("no grain lies a REV_" + std::to_string(n) +
+                                 " radius from every wall");
+      for (int kind = 0; kind < 3; ++kind) {
+        coupling::RevMaterialParameters params;
+        params.stress = coupling::RevStressDefinition::rim_half;
+        params.boundary = kinds[kind];
+        std::vector<PointPath> paths(basis.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(threads))
+        for (std::size_t b = 0; b < basis.size(); ++b)
+          paths[b] = drive(source, basis[b], radius, params, bp.pressure, final_strain,
+                           static_cast<int>(increments));
+        Curve mean;
+        double seconds = 0;
+        long evaluations = 0, failed = 0;
+        std::string first_failure;
+        for (const auto& p : paths) {
+          seconds += p.seconds;
+          evaluations += p.evaluations;
+          if (p.failed) {
+            ++failed;
+            if (first_failure.empty())
+              first_failure = p.failure;
+          }
+        }
+        for (long i = 0; i <= increments; ++i) {
+          double e11 = 0, t22 = 0;
+          int alive = 0;
+          for (const auto& p : paths)
+            if (static_cast<long>(p.curve.eps22.size()) > i) {
+              e11 += p.curve.eps11[i];
+              t22 += p.curve.T22[i];
+              ++alive;
+            }
+          if (alive == 0)
+            break;
+          const double e22 = -final_strain * static_cast<double>(i) / increments;
+          mean.eps22.push_back(e22);
+          mean.eps11.push_back(e11 / alive);
+          mean.eps_v.push_back(e11 / alive + e22);
+          mean.T22.push_back(t22 / alive);
+          csv << n << ',' << labels[kind] << ',' << i << ',' << alive << ',' << e22 << ','
+              << e11 / alive << ',' << e11 / alive + e22 << ',' << t22 / alive << '\n';
+        }
+        std::ostringstream extra;
+        extra.precision(3);
+        extra << basis.size() << " points, " << failed << " failed, "
+              << 1e3 * seconds / std::max(1L, evaluations) << " ms/evaluation";
+        if (!first_failure.empty())
+          extra << " (first: " << first_failure << ")";
+        const std::string name = std::string(labels[kind]) + " REV_" + std::to_string(n);
+        print_row(name.c_str(), summarize(mean), extra.str());
+        std::fflush(stdout);
+      }
+    }
+    std::printf("Written: %s\n", output.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The main job: installs the dependencies, builds, runs the pure-DEM reference of the specimen
+# if it is not there yet (scripts/run-biaxial.sh's run, output/dem_biaxial), then the FE2 run of
+# the same specimen on its shipped default input (apps/fe2/fe2_biaxial.prm) on 2 MPI ranks, and
+# draws and tabulates the comparison.
+#
+# Usage: scripts/run-fe2.sh [file.prm] [fe2_biaxial options, e.g. --overwrite]
+#   COSMIC_RANKS (default 2) sets the number of MPI ranks.
+# Results: output/fe2_biaxial/ (or the prm's 'Output/Directory'): response.csv, newton.csv,
+# fe2.pvd, comparison.png, comparison.md; see docs/fe2.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+prm=apps/fe2/fe2_biaxial.prm
+if [ $# -gt 0 ] && [ "${1#-}" = "$1" ]; then prm="$1"; shift; fi
+dem_out=output/dem_biaxial
+if [ ! -f "$dem_out/response.csv" ]; then
+  echo "== The pure-DEM reference ($dem_out) is missing: running it first (about 4 min)"
+  build/apps/dem/dem_biaxial apps/dem/dem_biaxial.prm
+  /usr/bin/python3 scripts/plot_response.py "$dem_out" -o "$dem_out/response.png"
+fi
+mpi=(mpirun -np "${COSMIC_RANKS:-2}")
+[ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
+[ "${COSMIC_RANKS:-2}" -gt "$(nproc)" ] && mpi+=(--oversubscribe)
+echo "== FE2: ${mpi[*]} build/apps/fe2/fe2_biaxial $prm $*"
+OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@"
+out=$(sed -n '/^subsection Output/,/^end/s/^ *set Directory *= *//p' "$prm" | tail -n 1)
+out=${out:-output/fe2_biaxial}
+/usr/bin/python3 scripts/compare_fe2_dem.py "$out" "$dem_out" -o "$out/comparison.png" \
+  --table "$out/comparison.md"
+echo "figure: $out/comparison.png; table: $out/comparison.md; ParaView: $out/fe2.pvd"
