@@ -188,9 +188,17 @@ int run(int argc, char** argv) {
       }
       const auto n_points = dealii::Utilities::MPI::sum(problem.point_inputs().size(), comm);
       problem.pcout() << "Model '" << model->name() << "'"
-                      << (rev_model ? ", REV_" + std::to_string(rev_model->rev_size()) : "")
+                      << (rev_model ? ", REV_" + std::to_string(rev_model->rev_size()) + " " +
+                                          coupling::to_string(rev_model->rev_parameters().boundary)
+                                    : "")
                       << " at " << n_points << " quadrature points, " << steps.n_steps
                       << " load steps to eps22 = " << -dem.final_strain << "\n";
+      if (rev_model) {
+        const auto held = dealii::Utilities::MPI::sum(rev_model->affine_fallback_points(), comm);
+        if (held > 0)
+          problem.pcout() << "  " << held << " of them have no equilibrium in their source state "
+                          << "under that constraint and keep affine (D)\n";
+      }
       FieldOutput fields(output.directory, "fe2");
       Fe2Response response(problem, scenario, rev_model, dem.pressure);
       const auto t0 = std::chrono::steady_clock::now();

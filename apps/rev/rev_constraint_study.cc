@@ -41,8 +41,7 @@ struct Curve {
 
 /// The summary of a -T22(-eps22) curve.
 struct Summary {
-  double secant = 0, peak = 0, peak_strain = 0, at1 = 0, at2 = 0, at5 = 0, ev_peak = 0,
-         ev_end = 0;
+  double secant = 0, peak = 0, peak_strain = 0, at1 = 0, at2 = 0, at5 = 0, ev_peak = 0, ev_end = 0;
 };
 
 double at_strain(const Curve& c, double e) {
@@ -105,9 +104,8 @@ Curve read_dem_curve(const std::string& path) {
       v.push_back(*x);
     }
     if (v.size() != names.size())
-      throw std::runtime_error(path + ":" + std::to_string(row) + ": " +
-                               std::to_string(v.size()) + " fields for " +
-                               std::to_string(names.size()) + " columns");
+      throw std::runtime_error(path + ":" + std::to_string(row) + ": " + std::to_string(v.size()) +
+                               " fields for " + std::to_string(names.size()) + " columns");
     c.eps11.push_back(v[e11]);
     c.eps22.push_back(v[e22]);
     c.eps_v.push_back(v[ev]);
@@ -235,8 +233,8 @@ int main(int argc, char** argv) {
     std::printf("Homogeneous biaxial path, <T>11 = -p = %.0f kPa, to eps22 = -%.1f %% in %ld "
                 "increments; means over the points\n",
                 -bp.pressure / 1e3, 100 * final_strain, increments);
-    std::printf("%-14s %9s %9s %8s %9s %9s %9s %8s %8s\n", "", "E0.1 MPa", "peak kPa",
-                "at %", "-T22 1%", "-T22 2%", "-T22 5%", "ev pk %", "ev end %");
+    std::printf("%-14s %9s %9s %8s %9s %9s %9s %8s %8s\n", "", "E0.1 MPa", "peak kPa", "at %",
+                "-T22 1%", "-T22 2%", "-T22 5%", "ev pk %", "ev end %");
     print_row("DEM", summarize(dem), "(" + input + "/response.csv)");
     const coupling::RevBoundary kinds[] = {coupling::RevBoundary::affine,
                                            coupling::RevBoundary::periodic,
@@ -244,9 +242,8 @@ int main(int argc, char** argv) {
     const char* labels[] = {"D", "P", "T"};
     for (const long n : sizes) {
       const double radius = 0.5 * static_cast<double>(n) * d;
-      const auto basis = coupling::select_basis_particles(ref.centre, ref.wall_position,
-                                                          static_cast<std::size_t>(count),
-                                                          radius + 0.5 * d);
+      const auto basis = coupling::select_basis_particles(
+          ref.centre, ref.wall_position, static_cast<std::size_t>(count), radius + 0.5 * d);
       if (basis.empty())
         throw std::runtime_error("no grain lies a REV_" + std::to_string(n) +
                                  " radius from every wall");
@@ -255,7 +252,7 @@ int main(int argc, char** argv) {
         params.stress = coupling::RevStressDefinition::rim_half;
         params.boundary = kinds[kind];
         std::vector<PointPath> paths(basis.size());
-#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast<int>(threads))
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)
           paths[b] = drive(source, basis[b], radius, params, bp.pressure, final_strain,
                            static_cast<int>(increments));

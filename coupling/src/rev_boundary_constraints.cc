@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-
 namespace cosmic::coupling::detail {
 
 namespace {
@@ -26,8 +25,8 @@ class Builder {
 public:
   Builder(int dofs, const std::vector<int>& boundary, const std::vector<Vec2>& X,
           const Vec2& origin)
-      : set_{micro::DofConstraints(dofs), {}, {}, {}}, boundary_(boundary), X_(X),
-        origin_(origin) {}
+      : set_{micro::DofConstraints(dofs), {}, {}, {}}, boundary_(boundary), X_(X), origin_(origin) {
+  }
 
   /// sum_p w_p q(p, c) = sum_p w_p (affine target of p): the weighted fluctuation vanishes.
   void weighted(int c, const std::vector<std::pair<int, double>>& weights) {
@@ -102,8 +101,10 @@ std::vector<std::pair<int, int>> opposite_pairs(const std::vector<Vec2>& X, cons
 
 } // namespace
 
-RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs, const std::vector<int>& boundary,
-                                          const std::vector<Vec2>& X, const Vec2& origin) {
+RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs,
+                                          const std::vector<int>& boundary,
+                                          const std::vector<Vec2>& X, const std::vector<char>& held,
+                                          const Vec2& origin) {
   Builder build(dofs, boundary, X, origin);
   const int nb = static_cast<int>(boundary.size());
   Vec2 centroid(0, 0);
@@ -115,21 +116,28 @@ RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs, const std:
       build.hold(b);
     break;
   case RevBoundary::periodic: {
-    const auto pairs = opposite_pairs(X, centroid);
+    std::vector<int> free; // the candidates for pairs: not at a wall
+    std::vector<Vec2> free_X;
+    for (int b = 0; b < nb; ++b)
+      if (!held[b]) {
+        free.push_back(b);
+        free_X.push_back(X[b]);
+      }
     std::vector<char> paired(nb, 0);
-    for (const auto& [p, q] : pairs) {
+    for (const auto& [i, j] : opposite_pairs(free_X, centroid)) {
+      const int p = free[i], q = free[j];
       paired[p] = paired[q] = 1;
       for (int c = 0; c < 3; ++c)
         build.weighted(c, {{p, 1.0}, {q, -1.0}});
       build.set().pairs.emplace_back(boundary[p], boundary[q]);
     }
-    bool held = false;
+    bool any_held = false;
     for (int b = 0; b < nb; ++b)
       if (!paired[b]) {
         build.hold(b);
-        held = true;
+        any_held = true;
       }
-    if (!held) // the common fluctuation of all pairs (a rigid translation and rotation)
+    if (!any_held) // the common fluctuation of all pairs (a rigid translation and rotation)
       for (int c = 0; c < 3; ++c) {
         std::vector<std::pair<int, double>> all;
         for (int b = 0; b < nb; ++b)
@@ -138,19 +146,37 @@ RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs, const std:
       }
     break;
   }
-  case RevBoundary::minimal:
+  case RevBoundary::minimal: {
+    int n_free = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (held[b])
+        build.hold(b);
+      n_free += !held[b];
+    }
+    if (n_free == 0)
+      break;
+    // Over the free particles (the held ones have no fluctuation): with fewer than three of
+    // them the moment equations would depend on the others, so they are dropped.
+    Vec2 c_free(0, 0);
+    for (int b = 0; b < nb; ++b)
+      if (!held[b])
+        c_free += X[b] / n_free;
     for (int c = 0; c < 3; ++c) {
       std::vector<std::pair<int, double>> mean, first, second;
-      for (int b = 0; b < nb; ++b) {
-        mean.emplace_back(b, 1.0);
-        first.emplace_back(b, X[b].x() - centroid.x());
-        second.emplace_back(b, X[b].y() - centroid.y());
-      }
+      for (int b = 0; b < nb; ++b)
+        if (!held[b]) {
+          mean.emplace_back(b, 1.0);
+          first.emplace_back(b, X[b].x() - c_free.x());
+          second.emplace_back(b, X[b].y() - c_free.y());
+        }
       build.weighted(c, mean);
-      build.weighted(c, first);
-      build.weighted(c, second);
+      if (n_free >= 3) {
+        build.weighted(c, first);
+        build.weighted(c, second);
+      }
     }
     break;
+  }
   }
   return build.finish();
 }

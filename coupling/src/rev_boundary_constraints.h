@@ -11,15 +11,18 @@
 namespace cosmic::coupling::detail {
 
 struct RevConstraintSet {
-  micro::DofConstraints constraints; ///< closed
-  Eigen::VectorXd offsets;           ///< b at zero drive
-  Eigen::MatrixXd rates;             ///< db / d(gamma, kappa), equations x 6
+  micro::DofConstraints constraints;      ///< closed
+  Eigen::VectorXd offsets;                ///< b at zero drive
+  Eigen::MatrixXd rates;                  ///< db / d(gamma, kappa), equations x 6
   std::vector<std::pair<int, int>> pairs; ///< P: the paired grains
 };
 
 /// `boundary` the grain ids (3 dofs each: x, y, theta) of the boundary particles, `X` their
-/// reference centres relative to `origin`, `dofs` the dofs of the whole REV.
-RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs, const std::vector<int>& boundary,
-                                          const std::vector<Vec2>& X, const Vec2& origin);
+/// reference centres relative to `origin`, `dofs` the dofs of the whole REV. Under P and T the
+/// particles flagged `held` are held as in D.
+RevConstraintSet rev_boundary_constraints(RevBoundary kind, int dofs,
+                                          const std::vector<int>& boundary,
+                                          const std::vector<Vec2>& X, const std::vector<char>& held,
+                                          const Vec2& origin);
 
 } // namespace cosmic::coupling::detail

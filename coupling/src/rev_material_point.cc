@@ -102,7 +102,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
     const int i = pairs[k].i, j = pairs[k].j;
     const bool i_in = id[i] >= 0, j_in = j >= 0 && id[j] >= 0;
     if (i_in && !j_in)
-      is_boundary[i] = 1;
+      is_boundary[i] = j < 0 ? 2 : std::max<char>(is_boundary[i], 1); // 2: touches a wall
     if (j_in && !i_in)
       is_boundary[j] = 1;
   }
@@ -112,6 +112,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
       on_boundary_[id[g]] = 1;
       boundary_.push_back(id[g]);
       boundary_ref_.push_back(source.position(g) - origin_);
+      at_wall_.push_back(is_boundary[g] == 2);
       committed_.prescribe_motion(id[g], Vec2(0, 0), 0.0);
     }
   check(boundary_.size() >= 3, "the REV of radius " + std::to_string(radius) + " m around grain " +
@@ -135,7 +136,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
 void RevMaterialPoint::build_constraints() {
   contacts_ = micro::StaticContacts(committed_);
   detail::RevConstraintSet set = detail::rev_boundary_constraints(
-      params_.boundary, contacts_.dofs(), boundary_, boundary_ref_, origin_);
+      params_.boundary, contacts_.dofs(), boundary_, boundary_ref_, at_wall_, origin_);
   constraints_ = std::move(set.constraints);
   constraint_offsets_ = std::move(set.offsets);
   constraint_rates_ = std::move(set.rates);
@@ -330,6 +331,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     response_.newton_iterations += rep.iterations;
     response_.newton_residual = rep.residual_ratio;
     response_.zero_modes = rep.zero_modes;
+    response_.newton_converged = rep.converged;
+    response_.min_pivot_ratio = rep.min_pivot_ratio;
     if (at_newton_equilibrium) {
       apply(trial_, q);
       response_.path = path;
@@ -344,6 +347,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     response_.newton_iterations += rep.iterations;
     response_.newton_residual = rep.residual_ratio;
     response_.zero_modes = rep.zero_modes;
+    response_.newton_converged = rep.converged;
+    response_.min_pivot_ratio = rep.min_pivot_ratio;
     if (rep.converged && rep.stable) {
       at_newton_equilibrium = true;
       apply(trial_, q);

@@ -8,8 +8,8 @@ add_executable(test_coupling
   test_rev_material_point.cc
   test_rev_boundary_constraints.cc
 )
-target_link_libraries(test_coupling PRIVATE cosmic::coupling GTest::gtest_main cosmic::warnings)
-gtest_discover_tests(test_coupling DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+target_link_libraries(test_coupling PRIVATE cosmic::coupling cosmic::test_common GTest::gtest_main cosmic::warnings)
+gtest_discover_tests(test_coupling TEST_PREFIX coupling. DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # The rev_study app (needs deal.II for its .prm): bad input named, non-zero exit.
 if(TARGET rev_study)
@@ -17,7 +17,7 @@ if(TARGET rev_study)
   set(work ${CMAKE_CURRENT_BINARY_DIR})
   function(rev_bad_prm name text)
     file(WRITE ${work}/rev_${name}.prm "${ARGN}\n")
-    add_test(NAME RevStudyApp.refuses.${name}
+    add_test(NAME app.rev_study.refuses.${name}
              COMMAND ${expect} "${text}" 1 $<TARGET_FILE:rev_study> ${work}/rev_${name}.prm
              WORKING_DIRECTORY ${work})
   endfunction()
@@ -28,6 +28,6 @@ if(TARGET rev_study)
               "subsection REV\n set Number of basis particles = 0\nend")
   rev_bad_prm(missing_input "response.csv"
               "subsection Input\n set Directory = ${work}/no_such_run\nend\nsubsection Output\n set Directory = ${work}/rev_out_missing\nend")
-  add_test(NAME RevStudyApp.refuses.bad_option
+  add_test(NAME app.rev_study.refuses.bad_option
            COMMAND ${expect} "--threads" 1 $<TARGET_FILE:rev_study> --threads zero)
 endif()

@@ -1,7 +1,7 @@
 #pragma once
 // Shared checks of the REV material point: the central REV_5 of the relaxed packing, the mixed
 // increment, and the condensed tangent against central differences.
-#include "relaxed_packing.h"
+#include "common/relaxed_packing.h"
 
 #include <cosmic/coupling/rev_material_point.h>
 #include <cosmic/micro/biaxial.h>
@@ -32,8 +32,9 @@ inline coupling::CosseratKinematics mixed_increment(double d) {
 /// the stress rows and the couple rows each to 1 % of the column's own size. At twice the mixed
 /// increment after committing it once, or (`from_source`) at the mixed increment from the
 /// source state.
-inline void expect_condensed_tangent_equals_differences(const coupling::RevMaterialParameters& params,
-                                                        bool from_source = false) {
+inline void
+expect_condensed_tangent_equals_differences(const coupling::RevMaterialParameters& params,
+                                            bool from_source = false) {
   const auto components = coupling::RevMaterialPoint::components;
   const auto& p = relaxed_packing();
   const Rev5 r = central_rev5();

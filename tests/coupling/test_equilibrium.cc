@@ -1,7 +1,7 @@
 // The operator on a packing relaxed to rest: boundary formula = Love-Weber form to within the
 // remaining unbalanced force, moment balance (50), single-particle symmetry, invariance under
 // translation, rotation and thread count, live state = snapshot.
-#include "relaxed_packing.h"
+#include "common/relaxed_packing.h"
 
 #include <cmath>
 #include <cosmic/coupling/homogenization.h>

@@ -3,12 +3,12 @@
 // round-off at the Newton equilibrium, whose interior is balanced; the reactions have the form
 // each constraint implies (P: opposite on paired particles, T: affine in X); the condensed
 // tangent equals central differences; at the shared source state, P and T are softer than D.
-#include "relaxed_packing.h"
+#include "common/relaxed_packing.h"
 #include "rev_tangent_expect.h"
 
 #include <Eigen/Dense>
-#include <cstdio>
 #include <cosmic/coupling/rev_material_point.h>
+#include <cstdio>
 #include <gtest/gtest.h>
 
 using namespace cosmic;
@@ -80,7 +80,8 @@ TEST(RevBoundaryReactions, PeriodicPairsCarryOppositeForcesAndMinimalOnesAreAffi
   // A pair shares its fluctuation: one multiplier per pair and dof, with opposite signs,
   // plus (if no particle is held) one common to all boundary particles, which the balance of
   // the REV sets to zero.
-  bool held = periodic.boundary_particles() != 2 * static_cast<int>(periodic.periodic_pairs().size());
+  bool held =
+      periodic.boundary_particles() != 2 * static_cast<int>(periodic.periodic_pairs().size());
   for (const auto& [a, b] : periodic.periodic_pairs()) {
     if (!held) {
       EXPECT_LT((sp.reaction_force(a) + sp.reaction_force(b)).norm(), 1e-9 * scale);

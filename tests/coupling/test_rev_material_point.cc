@@ -2,7 +2,7 @@
 // gives the source's averages, the relaxed REV is in force and moment balance, compression
 // raises the pressure, trial/commit/revert keep the history, the finite-difference tangent
 // predicts the response to a further increment, bad input is refused.
-#include "relaxed_packing.h"
+#include "common/relaxed_packing.h"
 #include "rev_tangent_expect.h"
 
 #include <cmath>

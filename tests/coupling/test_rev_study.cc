@@ -1,9 +1,9 @@
 // The REV study on a small synthetic run folder: it runs and writes its files; bad snapshots
 // (truncated, another format version, another run) and an occupied output folder are refused
 // with clear messages; band particles and stress drops are found.
-#include "../micro/expect_error.h"
-#include "../micro/temp_dir.h"
-#include "relaxed_packing.h"
+#include "common/expect_error.h"
+#include "common/relaxed_packing.h"
+#include "common/temp_dir.h"
 
 #include <cosmic/coupling/rev_output.h>
 #include <cosmic/coupling/rev_study.h>

@@ -1,7 +1,7 @@
 # Tests of the FE2 adapter (coupling/fe2) and of the fe2_biaxial app.
 set(_fe2_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 add_executable(test_fe2 test_dem_rev_model.cc)
-target_link_libraries(test_fe2 PRIVATE cosmic::fe2 GTest::gtest_main cosmic::warnings)
+target_link_libraries(test_fe2 PRIVATE cosmic::fe2 cosmic::test_common GTest::gtest_main cosmic::warnings)
 gtest_discover_tests(test_fe2 TEST_PREFIX fe2. DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "${_fe2_env}")
 

@@ -3,7 +3,7 @@
 // finite-difference check, the prestress at zero strain is the confining pressure with the
 // rim-half stress (and not with the seed's), a blown-up REV is a ConstitutiveFailure that
 // leaves no trace, and bad entries are refused by name.
-#include "../coupling/relaxed_packing.h"
+#include "common/relaxed_packing.h"
 
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/macro/tangent_check.h>

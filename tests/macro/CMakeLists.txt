@@ -60,48 +60,48 @@ if(TARGET macro_biaxial)
   function(cosmic_macro_app_test name expect regex)
     cmake_parse_arguments(A "" "FILE;FILE_REGEX" "COMMAND" ${ARGN})
     string(REPLACE ";" "|" _cmd "${A_COMMAND}")
-    add_test(NAME macro.app.${name}
+    add_test(NAME app.${name}
       COMMAND ${CMAKE_COMMAND} "-DCMD=${_cmd}" -DEXPECT=${expect} "-DREGEX=${regex}"
               -DWORK=${_work} "-DFILE=${A_FILE}" "-DFILE_REGEX=${A_FILE_REGEX}"
               -P ${CMAKE_CURRENT_SOURCE_DIR}/run_app.cmake)
-    set_tests_properties(macro.app.${name} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
+    set_tests_properties(app.${name} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
   endfunction()
 
   set(_bi $<TARGET_FILE:macro_biaxial>)
-  cosmic_macro_app_test(biaxial_small success "Step +3 +t = +1"
+  cosmic_macro_app_test(macro_biaxial.small success "Step +3 +t = +1"
     COMMAND ${_bi} ${_apps_dir}/biaxial_small.prm --overwrite
     FILE biaxial_small/stress_strain.csv FILE_REGEX "^step,load_factor,eps22,T22")
-  set_tests_properties(macro.app.biaxial_small PROPERTIES FIXTURES_SETUP biaxial_small_out)
-  cosmic_macro_app_test(refuses_to_overwrite failure "refusing to overwrite"
+  set_tests_properties(app.macro_biaxial.small PROPERTIES FIXTURES_SETUP biaxial_small_out)
+  cosmic_macro_app_test(macro_biaxial.refuses_to_overwrite failure "refusing to overwrite"
     COMMAND ${_bi} ${_apps_dir}/biaxial_small.prm)
-  set_tests_properties(macro.app.refuses_to_overwrite PROPERTIES
+  set_tests_properties(app.macro_biaxial.refuses_to_overwrite PROPERTIES
     FIXTURES_REQUIRED biaxial_small_out)
-  cosmic_macro_app_test(biaxial_mpi2 success "2 MPI rank"
+  cosmic_macro_app_test(macro_biaxial.gmsh_np2 success "2 MPI rank"
     COMMAND ${COSMIC_MPIEXEC} ${COSMIC_MPIEXEC_FLAGS} -np 2 ${_bi}
             ${_apps_dir}/biaxial_gmsh.prm --overwrite
     FILE biaxial_gmsh/biaxial.pvd FILE_REGEX "biaxial_00002.pvtu")
-  cosmic_macro_app_test(bad_value failure "Shear modulus"
+  cosmic_macro_app_test(macro_biaxial.refuses.bad_value failure "Shear modulus"
     COMMAND ${_bi} ${_apps_dir}/bad_value.prm)
-  cosmic_macro_app_test(bad_entry failure "Shaer modulus"
+  cosmic_macro_app_test(macro_biaxial.refuses.bad_entry failure "Shaer modulus"
     COMMAND ${_bi} ${_apps_dir}/bad_entry.prm)
-  cosmic_macro_app_test(bad_selection failure "Platens"
+  cosmic_macro_app_test(macro_biaxial.refuses.bad_selection failure "Platens"
     COMMAND ${_bi} ${_apps_dir}/bad_selection.prm)
-  cosmic_macro_app_test(missing_prm failure "does not exist"
+  cosmic_macro_app_test(macro_biaxial.refuses.missing_prm failure "does not exist"
     COMMAND ${_bi} ${_apps_dir}/no_such_file.prm)
-  cosmic_macro_app_test(missing_mesh failure "mesh file .*no_such_mesh.msh. does not exist"
+  cosmic_macro_app_test(macro_biaxial.refuses.missing_mesh failure "mesh file .*no_such_mesh.msh. does not exist"
     COMMAND ${_bi} ${_apps_dir}/missing_mesh.prm)
-  cosmic_macro_app_test(malformed_mesh failure "cannot read gmsh mesh"
+  cosmic_macro_app_test(macro_biaxial.refuses.malformed_mesh failure "cannot read gmsh mesh"
     COMMAND ${_bi} ${_apps_dir}/malformed_mesh.prm)
-  cosmic_macro_app_test(degenerate_geometry failure "degenerate geometry"
+  cosmic_macro_app_test(macro_biaxial.refuses.degenerate_geometry failure "degenerate geometry"
     COMMAND ${_bi} ${_apps_dir}/degenerate.prm)
   # Fails at the strain limit part-way: non-zero exit, the converged steps stay on disk.
-  cosmic_macro_app_test(fails_part_way failure "strain limit exceeded"
+  cosmic_macro_app_test(macro_biaxial.fails_part_way failure "strain limit exceeded"
     COMMAND ${_bi} ${_apps_dir}/fails_part_way.prm --overwrite
     FILE fails_part_way/stress_strain.csv FILE_REGEX "\n2,")
 endif()
 
 if(TARGET macro_convergence)
-  cosmic_macro_app_test(convergence_rates success "observed rates"
+  cosmic_macro_app_test(macro_convergence.rates success "observed rates"
     COMMAND $<TARGET_FILE:macro_convergence> ${_apps_dir}/convergence_small.prm --overwrite
     FILE convergence_small/convergence.txt FILE_REGEX "L2\\(u\\)")
 endif()

@@ -1,5 +1,5 @@
-#include "expect_error.h"
-#include "temp_dir.h"
+#include "common/expect_error.h"
+#include "common/temp_dir.h"
 
 #include <cosmic/micro/atomic_file.h>
 #include <csignal>

@@ -1,6 +1,6 @@
-#include "expect_error.h"
-#include "synthetic_snapshot.h"
-#include "temp_dir.h"
+#include "common/expect_error.h"
+#include "common/synthetic_snapshot.h"
+#include "common/temp_dir.h"
 #include "vtu_reader.h"
 
 #include <chrono>

@@ -1,7 +1,7 @@
 # Tests of the Python scripts (scripts/): a C++ tool writes synthetic snapshots (fixture), the
 # Python test reads them and runs the plot scripts. Skipped if numpy/matplotlib are missing.
 add_executable(make_test_snapshots make_test_snapshots.cc)
-target_link_libraries(make_test_snapshots PRIVATE cosmic::micro)
+target_link_libraries(make_test_snapshots PRIVATE cosmic::micro cosmic::test_common)
 
 find_program(COSMIC_PYTHON3 NAMES python3 HINTS /usr/bin NO_DEFAULT_PATH)
 if(NOT COSMIC_PYTHON3)

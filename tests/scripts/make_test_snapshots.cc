@@ -4,7 +4,7 @@
 ///   <dir>/grid0.bin  a 35 x 72 grid of hexagons (2520 grains), no rotation
 ///   <dir>/grid.bin   the same grid later, with a rotated diagonal band
 
-#include "../micro/synthetic_snapshot.h"
+#include "common/synthetic_snapshot.h"
 
 #include <cmath>
 #include <cosmic/micro/snapshot_io.h>

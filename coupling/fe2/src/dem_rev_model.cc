@@ -147,6 +147,16 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
   for (std::size_t q = 0; q < n; ++q) {
     try {
       made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
+      if (rev_.boundary != coupling::RevBoundary::affine &&
+          !made[q]->evaluate(coupling::CosseratKinematics{}).converged) {
+        // P or T leaves this REV without an equilibrium even in its source state (a freed
+        // boundary grain with nothing to hold it): the point keeps D, and is counted.
+        coupling::RevMaterialParameters held = rev_;
+        held.boundary = coupling::RevBoundary::affine;
+        made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, held);
+      } else {
+        made[q]->revert();
+      }
     } catch (const std::exception& e) {
 #pragma omp critical(dem_rev_error)
       if (error.empty())
@@ -157,8 +167,11 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
     throw std::invalid_argument("DemRevModel: " + error);
   points_.clear();
   points_.reserve(n);
-  for (auto& p : made)
+  affine_fallback_points_ = 0;
+  for (auto& p : made) {
+    affine_fallback_points_ += p->boundary() != rev_.boundary;
     points_.push_back(std::move(*p));
+  }
   responses_.assign(n, coupling::RevMaterialResponse{});
 }
 
@@ -185,7 +198,10 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
       const auto& r = responses_[q];
       if (!r.converged)
         why = "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
-              ", path " + to_string(r.path) + ")";
+              ", path " + to_string(r.path) + ", last Newton " +
+              (r.newton_converged ? "converged" : "unconverged") + " at residual " +
+              std::to_string(r.newton_residual) + ", min pivot ratio " +
+              std::to_string(r.min_pivot_ratio) + ")";
       else if (r.average.status != coupling::RevStatus::ok)
         why = std::string("no averages (") + coupling::to_string(r.average.status) + ")";
       else if (!r.tangent.allFinite())

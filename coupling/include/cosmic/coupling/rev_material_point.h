@@ -80,6 +80,8 @@ const char* to_string(RevSolvePath p);
 enum class RevBoundary {
   /// D, the seed's drive: w^p = 0 and omega^p = 0 for every boundary particle (the stiff bound).
   affine,
+  /// Under P and T, boundary particles that touched a wall of the source are held as in D: the
+  /// wall is a kinematic boundary of the specimen, not a cut through it.
   /// P: opposite boundary particles are paired (by their angle about the boundary's centroid,
   /// greedily, mismatch below 45 degrees) and share their fluctuations, w^p = w^q and omega^p =
   /// omega^q; the unpaired ones are held as in D, and if none is, the mean of w and of omega
@@ -154,6 +156,10 @@ struct RevMaterialResponse {
   double newton_residual = 0; ///< Newton's residual ratio at its end (docs/method.md section 6)
   bool condensed_tangent = false; ///< the tangent is the condensed one (else finite differences)
   int substeps = 1;               ///< P and T: the substeps Newton needed
+  /// The last static solve: converged, and the smallest / largest pivot of the symmetric part
+  /// of its reduced stiffness (negative: unstable).
+  bool newton_converged = false;
+  double min_pivot_ratio = 0;
 };
 
 class RevMaterialPoint {
@@ -220,6 +226,7 @@ private:
   std::vector<int> boundary_;      ///< REV-sample ids of the boundary particles
   std::vector<char> on_boundary_;  ///< per REV grain: is a boundary particle
   std::vector<Vec2> boundary_ref_; ///< their X^p: source centre relative to the basis grain
+  std::vector<char> at_wall_;      ///< per boundary particle: it touched a wall of the source
   Vec2 origin_{0, 0};              ///< the basis grain's source centre (REV frame origin)
   double radius_ = 0;
   double mean_diameter_ = 0;

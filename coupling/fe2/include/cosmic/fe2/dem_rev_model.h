@@ -61,6 +61,10 @@ public:
   /// largest of any evaluation.
   const RevStatistics& total_statistics() const { return totals_; }
   int rev_size() const { return rev_size_; }
+  /// P or T: the points of this rank whose REV has no equilibrium in its source state under
+  /// that constraint, and which therefore keep D.
+  std::size_t affine_fallback_points() const { return affine_fallback_points_; }
+  const coupling::RevMaterialParameters& rev_parameters() const { return rev_; }
 
 private:
   std::shared_ptr<const micro::Sample> source_;
@@ -72,6 +76,7 @@ private:
   std::vector<int> basis_;
   std::vector<coupling::RevMaterialResponse> responses_;
   RevStatistics statistics_, totals_;
+  std::size_t affine_fallback_points_ = 0;
 };
 
 } // namespace cosmic::fe2
