@@ -8,6 +8,14 @@ target_include_directories(cosmic_app_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(cosmic::app_cli ALIAS cosmic_app_cli)
 
 if(COSMIC_WITH_DEALII)
+  # The one .prm reader of the apps and their input-error type (apps/common/parameter_file.h).
+  add_library(cosmic_app_parameter_file STATIC common/parameter_file.cc)
+  target_include_directories(cosmic_app_parameter_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+  target_link_libraries(cosmic_app_parameter_file PUBLIC cosmic::dealii PRIVATE cosmic::warnings)
+  add_library(cosmic::app_parameter_file ALIAS cosmic_app_parameter_file)
+endif()
+
+if(COSMIC_WITH_DEALII)
   add_subdirectory(dem)
   add_subdirectory(rev)
 endif()

@@ -2,7 +2,7 @@
 add_library(cosmic_dem_app_parameters biaxial_parameters.cc)
 add_library(cosmic::dem_app_parameters ALIAS cosmic_dem_app_parameters)
 target_include_directories(cosmic_dem_app_parameters PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cosmic_dem_app_parameters PUBLIC cosmic::micro cosmic::dealii PRIVATE cosmic::warnings)
+target_link_libraries(cosmic_dem_app_parameters PUBLIC cosmic::micro cosmic::dealii cosmic::app_parameter_file PRIVATE cosmic::warnings)
 
 add_executable(dem_biaxial dem_biaxial.cc)
 target_link_libraries(dem_biaxial PRIVATE cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)

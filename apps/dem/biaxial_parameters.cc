@@ -239,20 +239,6 @@ void check_biaxial_test(const micro::BiaxialTest& test) {
   }
 }
 
-void read_parameter_file(ParameterHandler& prm, const std::string& file) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file, "cannot open the parameter file");
-  try {
-    prm.parse_input(in, file);
-  } catch (const dealii::ExceptionBase& e) {
-    // deal.II's message names the file, the line and the entry; keep its essential part.
-    std::ostringstream os;
-    e.print_info(os);
-    throw InputError(file, os.str());
-  }
-}
-
 } // namespace cosmic::apps
 
 namespace cosmic::apps {

@@ -10,6 +10,7 @@
 #include "cosmic/macro/load_stepping.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
+#include "parameter_file.h"
 
 #include <deal.II/base/mpi.h>
 #include <iomanip>
@@ -40,7 +41,7 @@ int run(int argc, char** argv) {
       prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
     return 0;
   }
-  read_parameter_file(prm, cl.parameter_file);
+  cosmic::apps::read_parameter_file(prm, cl.parameter_file);
 
   BiaxialParameters specimen;
   FiniteElementParameters fe;

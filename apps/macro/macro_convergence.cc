@@ -8,6 +8,7 @@
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
+#include "parameter_file.h"
 
 #include <deal.II/base/mpi.h>
 #include <iostream>
@@ -42,7 +43,7 @@ int run(int argc, char** argv) {
       prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
     return 0;
   }
-  read_parameter_file(prm, cl.parameter_file);
+  cosmic::apps::read_parameter_file(prm, cl.parameter_file);
 
   ConvergenceSettings s;
   s.fe.parse_parameters(prm);

@@ -389,12 +389,15 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         response_.substeps = n;
       }
       response_.fallback = !at_newton_equilibrium;
-      if (!at_newton_equilibrium && params_.boundary != RevBoundary::affine) {
-        // P, T: no dynamics to fall back on; pseudo-transient continuation from the predictor
-        // follows the REV to a stable state as they would, without the move limit.
+      if (!at_newton_equilibrium &&
+          (params_.boundary != RevBoundary::affine || params_.relaxed_fallback)) {
+        // Pseudo-transient continuation from the predictor: it follows the REV to a stable
+        // state as the damped dynamics would, without the move limit, at a fraction of their
+        // cost. P and T have nothing else; D keeps the dynamics as the last resort.
         q = contacts_.configuration(committed_);
         predict(q, committed_kinematics_, k);
-        response_.path = RevSolvePath::relaxed;
+        if (params_.boundary != RevBoundary::affine)
+          response_.path = RevSolvePath::relaxed;
         try_relaxed(q);
       }
     }

@@ -132,15 +132,4 @@ void OutputParameters::parse_parameters(ParameterHandler& prm) {
     throw std::invalid_argument("Output/Directory must not be empty");
 }
 
-void read_parameter_file(ParameterHandler& prm, const std::string& file) {
-  if (!std::filesystem::exists(file))
-    throw std::runtime_error("parameter file '" + file + "' does not exist");
-  try {
-    prm.parse_input(file, "", /*skip_undefined=*/false, /*assert_mandatory=*/false);
-  } catch (const std::exception& e) {
-    // deal.II's messages name the line and the entry; add the file for context.
-    throw std::runtime_error("invalid parameter file '" + file + "':\n" + e.what());
-  }
-}
-
 } // namespace cosmic::macro

@@ -24,8 +24,12 @@ bad_prm(unknown_entry "No such entry" 1
         "subsection Specimen\n set No such entry = 3\nend")
 bad_prm(not_a_number "Width" 1
         "subsection Specimen\n set Width = wide\nend")
+bad_prm(duplicate_entry "Specimen/Number of grains': set twice, on lines 2 and 4" 1
+        "subsection Specimen\n set Number of grains = 300\n set Width = 0.01\n set Number  of grains = 200\nend")
 add_test(NAME app.dem_biaxial.refuses.missing_file
-         COMMAND ${expect} "cannot open" 1 $<TARGET_FILE:dem_biaxial> ${work}/does_not_exist.prm)
+         COMMAND ${expect} "does not exist" 1 $<TARGET_FILE:dem_biaxial> ${work}/does_not_exist.prm)
+add_test(NAME app.dem_biaxial.refuses.folder_as_parameter_file
+         COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:dem_biaxial> ${work})
 add_test(NAME app.dem_biaxial.refuses.bad_option
          COMMAND ${expect} "--threads" 1 $<TARGET_FILE:dem_biaxial> --threads zero)
 

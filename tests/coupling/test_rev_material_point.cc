@@ -271,9 +271,8 @@ TEST(RevMaterialPointNewton, RimHalfStressRemovesTheVolumeBias) {
 TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically) {
   const auto& p = test::relaxed_packing();
   const Rev5 r = rev5();
-  // Any grain motion counts as "too far": Newton's result is refused, the dynamics take over
-  // and their end state cannot be polished either; the continuation, which has no move limit,
-  // then reaches the equilibrium with a condensed tangent.
+  // Any grain motion counts as "too far": Newton's result is refused; the continuation, which
+  // has no move limit, reaches the equilibrium with a condensed tangent.
   coupling::RevMaterialParameters forced;
   forced.max_grain_move = 1e-14;
   forced.unbalanced_tolerance = 1e-8;
@@ -287,7 +286,8 @@ TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically)
     EXPECT_LT(x.newton_residual, 1e-9);
     EXPECT_LT(x.unbalanced_force_ratio, 1e-8);
   }
-  // Without the continuation: the dynamics' state and the finite-difference tangent.
+  // Without the continuation: the dynamics, whose end state cannot be polished either (the
+  // move limit), and the finite-difference tangent.
   forced.relaxed_fallback = false;
   RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
   const auto a = point.evaluate(k, true);
@@ -306,6 +306,7 @@ TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically)
   // One Newton iteration is not enough from the predictor, but polishes the dynamics' state.
   coupling::RevMaterialParameters short_newton;
   short_newton.newton.max_iterations = 1;
+  short_newton.relaxed_fallback = false;
   RevMaterialPoint polished(p.sample, r.basis, r.radius, short_newton);
   CosseratKinematics big = k;
   big.strain *= 20;

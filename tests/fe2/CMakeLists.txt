@@ -60,6 +60,10 @@ fe2_bad_prm(dem_grains "DEM/Specimen/Number of grains"
 fe2_bad_prm(periodic_dynamic "Material model/Dem rev/Boundary constraint"
             "subsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Solver = dynamic\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
+add_test(NAME app.fe2_biaxial.refuses.folder_as_parameter_file
+         COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:fe2_biaxial> ${work})
+set_tests_properties(app.fe2_biaxial.refuses.folder_as_parameter_file PROPERTIES
+                     ENVIRONMENT "${_fe2_env}")
 add_test(NAME app.fe2_biaxial.refuses.missing_file
          COMMAND ${expect} "no_such.prm" 1 $<TARGET_FILE:fe2_biaxial> ${work}/no_such.prm)
 set_tests_properties(app.fe2_biaxial.refuses.missing_file PROPERTIES ENVIRONMENT "${_fe2_env}")

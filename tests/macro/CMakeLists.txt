@@ -86,6 +86,10 @@ if(TARGET macro_biaxial)
     COMMAND ${_bi} ${_apps_dir}/bad_entry.prm)
   cosmic_macro_app_test(macro_biaxial.refuses.bad_selection failure "Platens"
     COMMAND ${_bi} ${_apps_dir}/bad_selection.prm)
+  cosmic_macro_app_test(macro_biaxial.refuses.duplicate_entry failure "Output/Directory': set twice, on lines 7 and 8"
+    COMMAND ${_bi} ${_apps_dir}/duplicate_entry.prm)
+  cosmic_macro_app_test(macro_biaxial.refuses.folder_as_parameter_file failure "is a folder"
+    COMMAND ${_bi} ${_apps_dir})
   cosmic_macro_app_test(macro_biaxial.refuses.missing_prm failure "does not exist"
     COMMAND ${_bi} ${_apps_dir}/no_such_file.prm)
   cosmic_macro_app_test(macro_biaxial.refuses.missing_mesh failure "mesh file .*no_such_mesh.msh. does not exist"

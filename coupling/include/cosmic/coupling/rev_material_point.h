@@ -22,11 +22,10 @@
 ///     (micro/static_equilibrium.h), from the committed state moved by the affine motion of the
 ///     increment. Its result is used if Newton converges, the equilibrium is stable (the
 ///     symmetric part of the free-grain stiffness is positive definite) and no grain moved more
-///     than `max_grain_move` mean diameters from the predictor. Otherwise it falls back to the
-///     damped dynamics below, and polishes their end state with Newton; if that fails, a
-///     pseudo-transient continuation and Newton without the move limit try once more (path
-///     `relaxed`). P and T, which the dynamics cannot hold, take substeps and then the
-///     continuation instead.
+///     than `max_grain_move` mean diameters from the predictor. Otherwise a pseudo-transient
+///     continuation and Newton without the move limit try (path `relaxed`), then the damped
+///     dynamics below, whose end state Newton polishes. P and T, which the dynamics cannot
+///     hold, take substeps and then the continuation instead.
 ///   - `dynamic`: the boundary particles move at constant speed over `ramp_steps` DEM steps,
 ///     then the interior relaxes (viscous background damping) until the unbalanced force ratio
 ///     is below `unbalanced_tolerance`.
@@ -123,8 +122,8 @@ struct RevMaterialParameters {
   /// (micro::StaticEquilibrium::relax) from the predictor, then Newton without the move limit;
   /// the point fails if that ends unconverged or unstable, >= 1.
   int max_relaxation_iterations = 3000;
-  /// D: after the dynamics, if Newton cannot polish their end state, try the continuation and
-  /// Newton without the move limit before the finite-difference tangent.
+  /// D: when Newton fails, try the continuation (and Newton without the move limit) before the
+  /// dynamics, and again on the dynamics' end state if Newton cannot polish it.
   bool relaxed_fallback = true;
   int ramp_steps = 200;               ///< steps over which a kinematic increment is applied, >= 1
   double unbalanced_tolerance = 1e-6; ///< relaxed: unbalanced force ratio below this, > 0

@@ -60,7 +60,4 @@ struct OutputParameters {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
-/// Parses @p file into @p prm; throws std::runtime_error naming the file and the cause.
-void read_parameter_file(dealii::ParameterHandler& prm, const std::string& file);
-
 } // namespace cosmic::macro
