@@ -7,7 +7,8 @@
 # Usage: scripts/run-fe2.sh [file.prm] [fe2_biaxial options, e.g. --overwrite]
 #   COSMIC_RANKS (default 2) sets the number of MPI ranks.
 # Results: output/fe2_biaxial/ (or the prm's 'Output/Directory'): response.csv, newton.csv,
-# fe2.pvd, comparison.png, comparison.md; see docs/fe2.md.
+# fe2.pvd, comparison.png, comparison.md; see docs/fe2.md. If FE2 stops early, the comparison
+# of its converged steps is still drawn, and the script exits with FE2's status.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -24,9 +25,12 @@ mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
 [ "${COSMIC_RANKS:-2}" -gt "$(nproc)" ] && mpi+=(--oversubscribe)
 echo "== FE2: ${mpi[*]} build/apps/fe2/fe2_biaxial $prm $*"
-OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@"
+status=0
+OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" || status=$?
 out=$(sed -n '/^subsection Output/,/^end/s/^ *set Directory *= *//p' "$prm" | tail -n 1)
 out=${out:-output/fe2_biaxial}
 /usr/bin/python3 scripts/compare_fe2_dem.py "$out" "$dem_out" -o "$out/comparison.png" \
   --table "$out/comparison.md"
 echo "figure: $out/comparison.png; table: $out/comparison.md; ParaView: $out/fe2.pvd"
+# A run that stopped early (its converged steps are in response.csv) keeps its exit status.
+exit "$status"
