@@ -68,8 +68,15 @@ Response read_response(const fs::path& file) {
     std::vector<double> v;
     std::stringstream ss(line);
     std::string c;
-    while (std::getline(ss, c, ','))
-      v.push_back(std::strtod(c.c_str(), nullptr));
+    while (std::getline(ss, c, ',')) {
+      char* end = nullptr;
+      const double x = std::strtod(c.c_str(), &end);
+      if (c.empty() || end != c.c_str() + c.size())
+        throw std::runtime_error("'" + file.string() + "' line " + std::to_string(row) +
+                                 ", field " + std::to_string(v.size() + 1) + ": '" + c +
+                                 "' is not a number");
+      v.push_back(x);
+    }
     if (v.size() != cols.size())
       throw std::runtime_error("'" + file.string() + "' line " + std::to_string(row) + " has " +
                                std::to_string(v.size()) + " fields, expected " +
@@ -136,6 +143,10 @@ void run_rev_study(const RevStudyOptions& o) {
   const fs::path out(o.output_directory);
 
   // Reference state: snapshot 0 fixes the run, the basis particles and the memberships.
+  if (files.front().filename() != "snapshot_0000.bin")
+    throw std::runtime_error(
+        "the reference state '" + (in / "snapshots" / "snapshot_0000.bin").string() +
+        "' is missing (the first snapshot there is '" + files.front().filename().string() + "')");
   const micro::ContactNetworkSnapshot ref = micro::read_snapshot(files.front().string());
   const double d = mean_equal_area_diameter(ref);
   const std::vector<int> basis =

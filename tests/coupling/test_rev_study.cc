@@ -105,6 +105,21 @@ TEST(RevStudy, RefusesSnapshotOfAnotherRun) {
                              {"snapshot_0001.bin", "belongs to run"});
 }
 
+TEST(RevStudy, RefusesAMissingReferenceSnapshotAndAnUnparseableResponse) {
+  test::TempDir t;
+  make_run(t.path() / "run");
+  fs::remove(t.path() / "run" / "snapshots" / "snapshot_0000.bin");
+  test::expect_runtime_error([&] { coupling::run_rev_study(options(t)); },
+                             {"snapshot_0000.bin", "is missing", "snapshot_0001.bin"});
+  test::TempDir u;
+  make_run(u.path() / "run");
+  std::string csv = slurp(u.path() / "run" / "response.csv");
+  csv.replace(csv.find(",-1e5,"), 6, ",-1eX5,");
+  micro::write_file_atomically((u.path() / "run" / "response.csv").string(), csv);
+  test::expect_runtime_error([&] { coupling::run_rev_study(options(u)); },
+                             {"response.csv", "line 2", "field 6", "'-1eX5' is not a number"});
+}
+
 TEST(RevStudy, RefusesMissingInput) {
   test::TempDir t;
   auto o = options(t);
