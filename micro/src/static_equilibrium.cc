@@ -110,18 +110,46 @@ double StaticEquilibrium::start(Eigen::VectorXd& q, const Eigen::VectorXd& b, Ei
   return measure(rz);
 }
 
+Eigen::VectorXd StaticEquilibrium::correction(const Eigen::VectorXd& rz) const {
+  const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
+  return scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
+}
+
+double StaticEquilibrium::largest_move(const Eigen::VectorXd& dz) const {
+  double step = 0;
+  for (Eigen::Index m = 0; m < dz.size(); ++m)
+    step = std::max(step, std::abs(dz(m)) / scale_(m)); // l theta for a rotation
+  return step;
+}
+
+double StaticEquilibrium::try_masters(const Eigen::VectorXd& zt, const Eigen::VectorXd& b,
+                                      Eigen::VectorXd& qt, Eigen::VectorXd& rt,
+                                      StaticContactState& previous) {
+  qt = constraints_.expand(zt, b);
+  contacts_.evaluate(qt, true, previous);
+  rt = constraints_.Z().transpose() * previous.resultant;
+  std::swap(state_, previous); // measure() reads state_'s mean contact force
+  const double mt = measure(rt);
+  return state_.max_overlap_ratio <= params_.max_overlap_ratio && std::isfinite(mt)
+             ? mt
+             : std::numeric_limits<double>::infinity();
+}
+
 StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::VectorXd& b) {
   check(q.size() == contacts_.dofs(), "the configuration has the wrong size");
   check(b.size() == constraints_.equations(), "the right-hand side has the wrong size");
   StaticSolverReport rep;
-  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
-  Eigen::VectorXd z, rz;
+  Eigen::VectorXd z, rz, qt, rt;
   double meas = start(q, b, z, rz);
-  StaticContactState trial;
-  const auto overlap_ok = [&](const StaticContactState& s) {
-    return s.max_overlap_ratio <= params_.max_overlap_ratio;
+  StaticContactState previous;
+  // Takes the trial of try_masters() as the new iterate.
+  const auto accept = [&](const Eigen::VectorXd& zt, double mt) {
+    z = zt;
+    q = qt;
+    rz = rt;
+    meas = mt;
   };
-  bool failed = !overlap_ok(state_) || !std::isfinite(meas);
+  bool failed = !(state_.max_overlap_ratio <= params_.max_overlap_ratio) || !std::isfinite(meas);
   bool factorized = false; // Kr_ is the stiffness at the current iterate
   while (!failed) {
     if (rep.iterations == params_.max_iterations && meas > params_.tolerance)
@@ -130,41 +158,27 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
     if (!factorize())
       break;
     factorized = true;
-    const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
-    const Eigen::VectorXd dz =
-        scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
+    const Eigen::VectorXd dz = correction(rz);
     if (meas <= params_.tolerance) {
       // Small forces are not enough along a soft mode: the next correction must be small too
       // (it costs no factorization, the converged state needs this one anyway). Best effort:
       // the full correction is taken if the forces stay within the tolerance; if they do not
       // (round-off), or the iterations are spent, the state is kept as converged.
-      double step = 0;
-      for (int m = 0; m < static_cast<int>(dz.size()); ++m)
-        step = std::max(step, std::abs(dz(m)) / scale_(m)); // l theta for a rotation
-      bool refined = false;
-      if (step > params_.step_tolerance * length_ && rep.iterations < params_.max_iterations) {
-        const Eigen::VectorXd zt = z + dz;
-        const Eigen::VectorXd qt = constraints_.expand(zt, b);
-        contacts_.evaluate(qt, true, trial);
-        const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
-        std::swap(state_, trial);
-        const double mt = measure(rt);
-        refined = overlap_ok(state_) && mt <= params_.tolerance;
-        if (refined) {
-          z = zt;
-          q = qt;
-          rz = rt;
-          meas = mt;
-          factorized = false;
-          ++rep.iterations;
-        } else {
-          std::swap(state_, trial);
-        }
-      }
-      if (!refined) {
+      if (largest_move(dz) <= params_.step_tolerance * length_ ||
+          rep.iterations == params_.max_iterations) {
         rep.converged = true;
         break;
       }
+      const Eigen::VectorXd zt = z + dz;
+      const double mt = try_masters(zt, b, qt, rt, previous);
+      if (!(mt <= params_.tolerance)) {
+        std::swap(state_, previous);
+        rep.converged = true;
+        break;
+      }
+      accept(zt, mt);
+      factorized = false;
+      ++rep.iterations;
       continue;
     }
     factorized = false;
@@ -172,20 +186,13 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
     bool accepted = false;
     for (int h = 0; h <= params_.max_halvings; ++h) {
       const Eigen::VectorXd zt = z + alpha * dz;
-      const Eigen::VectorXd qt = constraints_.expand(zt, b);
-      contacts_.evaluate(qt, true, trial);
-      const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
-      std::swap(state_, trial); // measure() reads state_'s mean contact force
-      const double mt = measure(rt);
-      if (overlap_ok(state_) && mt <= (1.0 - 1e-4 * alpha) * meas) {
-        z = zt;
-        q = qt;
-        rz = rt;
-        meas = mt;
+      const double mt = try_masters(zt, b, qt, rt, previous);
+      if (mt <= (1.0 - 1e-4 * alpha) * meas) {
+        accept(zt, mt);
         accepted = true;
         break;
       }
-      std::swap(state_, trial);
+      std::swap(state_, previous);
       alpha *= 0.5;
       ++rep.halvings;
     }
@@ -225,14 +232,13 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
 }
 
 int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations) {
-  const Eigen::SparseMatrix<double>& Z = constraints_.Z();
-  Eigen::VectorXd z, rz;
+  Eigen::VectorXd z, rz, qt, rt;
   double meas = start(q, b, z, rz);
   // Pseudo-transient continuation: (K + tau mean(diag) I) dz = r, tau adapted to the progress
   // (switched evolution relaxation); a large tau is a short, heavily damped time step.
   double tau = 1e-2;
   const double max_step = 0.05 * length_;
-  StaticContactState trial;
+  StaticContactState previous;
   int it = 0;
   for (; it < max_iterations && std::isfinite(meas) && meas > params_.tolerance; ++it) {
     assemble(tau);
@@ -240,22 +246,14 @@ int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int m
       tau *= 10;
       continue;
     }
-    const Eigen::VectorXd srz = scale_.cwiseProduct(rz);
-    Eigen::VectorXd dz =
-        scale_.cwiseProduct(sparse_ ? Eigen::VectorXd(sparse_lu_.solve(srz)) : lu_.solve(srz));
-    double step = 0;
-    for (Eigen::Index m = 0; m < dz.size(); ++m)
-      step = std::max(step, std::abs(dz(m)) / scale_(m));
+    Eigen::VectorXd dz = correction(rz);
+    const double step = largest_move(dz);
     if (step > max_step)
       dz *= max_step / step;
     const Eigen::VectorXd zt = z + dz;
-    const Eigen::VectorXd qt = constraints_.expand(zt, b);
-    contacts_.evaluate(qt, true, trial);
-    const Eigen::VectorXd rt = Z.transpose() * trial.resultant;
-    std::swap(state_, trial);
-    const double mt = measure(rt);
-    if (!(state_.max_overlap_ratio <= params_.max_overlap_ratio) || !std::isfinite(mt)) {
-      std::swap(state_, trial);
+    const double mt = try_masters(zt, b, qt, rt, previous);
+    if (!std::isfinite(mt)) {
+      std::swap(state_, previous);
       tau *= 10;
       continue;
     }

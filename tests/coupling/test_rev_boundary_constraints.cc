@@ -77,17 +77,17 @@ TEST(RevBoundaryReactions, PeriodicPairsCarryOppositeForcesAndMinimalOnesAreAffi
   double scale = 0;
   for (int g = 0; g < sp.size(); ++g)
     scale = std::max(scale, sp.reaction_force(g).norm());
-  // A pair shares its fluctuation: one multiplier per pair and dof, with opposite signs,
-  // plus (if no particle is held) one common to all boundary particles, which the balance of
-  // the REV sets to zero.
-  bool held =
+  // A pair shares its fluctuation: one multiplier per pair and dof, with opposite signs on
+  // its two particles. If no particle is held, one more multiplier per dof is common to all
+  // boundary particles: the force balance of the REV sets the force ones to zero, not the
+  // moment one.
+  const bool held =
       periodic.boundary_particles() != 2 * static_cast<int>(periodic.periodic_pairs().size());
   for (const auto& [a, b] : periodic.periodic_pairs()) {
-    if (!held) {
-      EXPECT_LT((sp.reaction_force(a) + sp.reaction_force(b)).norm(), 1e-9 * scale);
+    EXPECT_LT((sp.reaction_force(a) + sp.reaction_force(b)).norm(), 1e-9 * scale);
+    if (held)
       EXPECT_LT(std::abs(sp.reaction_moment(a) + sp.reaction_moment(b)),
                 1e-9 * scale * p.mean_diameter);
-    }
     EXPECT_GT(sp.reaction_force(a).norm(), 1e-3 * scale); // the pairs do carry load
   }
 

@@ -83,6 +83,15 @@ private:
   /// Projects q on the constraints for b; z its masters, rz = Z^T r, returns measure(rz).
   double start(Eigen::VectorXd& q, const Eigen::VectorXd& b, Eigen::VectorXd& z,
                Eigen::VectorXd& rz);
+  /// The correction dz of the masters from the factorization of Kr_ for the forces rz.
+  Eigen::VectorXd correction(const Eigen::VectorXd& rz) const;
+  /// max(|dx|, l |dtheta|) over the masters.
+  double largest_move(const Eigen::VectorXd& dz) const;
+  /// Evaluates the masters zt: qt, rt = Z^T r; state_ becomes their contact state (the
+  /// previous one goes to `previous`, swap back to reject). Returns measure(rt), infinite if an
+  /// overlap exceeds the limit or the measure is not finite.
+  double try_masters(const Eigen::VectorXd& zt, const Eigen::VectorXd& b, Eigen::VectorXd& qt,
+                     Eigen::VectorXd& rt, StaticContactState& previous);
   void assemble(double regularization); ///< K, Kr (regularized by mu), from state_
   bool factorize();                     ///< LU of Kr; false if singular
 
