@@ -348,19 +348,24 @@ NewtonResult CosseratProblem::solve_step(double t) {
   double r0 = 0, last_correction = 0, step_change = 0;
   PETScWrappers::MPI::Vector change(owned_, comm_), base(owned_, comm_);
   bool assembled = false; // by the line search, at the iterate it accepted
-  for (unsigned int k = 0;; ++k) {
+  // The model and the system at solution_ for Newton iteration k; false (and the failure
+  // recorded) on a ConstitutiveFailure.
+  const auto evaluate_and_assemble = [&](unsigned int k, const AffineConstraints<double>& c) {
     std::string failure;
+    if (!evaluate_model(failure)) {
+      result.failure =
+          "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
+      return false;
+    }
+    assemble_system(true, c);
+    return true;
+  };
+  for (unsigned int k = 0;; ++k) {
     // Iteration 0 linearises about the converged state and carries the increment of the
     // boundary values in its constraints; r0 then measures the whole load increment.
     const auto& constraints = k == 0 ? increment_constraints_ : zero_constraints_;
-    if (!assembled) {
-      if (!evaluate_model(failure)) {
-        result.failure =
-            "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
-        return result;
-      }
-      assemble_system(true, constraints);
-    }
+    if (!assembled && !evaluate_and_assemble(k, constraints))
+      return result;
     assembled = false;
     const double r = residual_.l2_norm();
     if (k == 0)
@@ -418,12 +423,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
       solution_ghosted_ = solution_;
       if (k == 0 || newton_.line_search_steps == 0)
         break;
-      if (!evaluate_model(failure)) {
-        result.failure =
-            "constitutive failure in Newton iteration " + std::to_string(k + 1) + ": " + failure;
+      if (!evaluate_and_assemble(k + 1, zero_constraints_))
         return result;
-      }
-      assemble_system(true, zero_constraints_);
       assembled = true;
       const double r_new = residual_.l2_norm();
       if ((std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r) ||
