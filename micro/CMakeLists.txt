@@ -15,6 +15,7 @@ add_library(cosmic_micro
   src/biaxial.cc
   src/biaxial_run.cc
   src/atomic_file.cc
+  src/checked_file.cc
   src/crc32.cc
   src/snapshot_io.cc
   src/vtu_builder.cc

@@ -4,7 +4,7 @@
 # the same specimen on its shipped default input (apps/fe2/fe2_biaxial.prm) on 2 MPI ranks, and
 # draws and tabulates the comparison.
 #
-# Usage: scripts/run-fe2.sh [file.prm] [fe2_biaxial options, e.g. --overwrite]
+# Usage: scripts/run-fe2.sh [file.prm] [fe2_biaxial options, e.g. --overwrite or --restart]
 #   COSMIC_RANKS (default 2) sets the number of MPI ranks.
 # Results: output/fe2_biaxial/ (or the prm's 'Output/Directory'): response.csv, newton.csv,
 # fe2.pvd, comparison.png, comparison.md; see docs/fe2.md. If FE2 stops early, the comparison
@@ -24,6 +24,9 @@ fi
 mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
 [ "${COSMIC_RANKS:-2}" -gt "$(nproc)" ] && mpi+=(--oversubscribe)
+# Ctrl-C: the ranks finish their load step and write a checkpoint (continue with --restart);
+# mpirun gives them this many seconds before it kills them (its default is 1 s).
+export OMPI_MCA_odls_base_sigkill_timeout=${OMPI_MCA_odls_base_sigkill_timeout:-120}
 echo "== FE2: ${mpi[*]} build/apps/fe2/fe2_biaxial $prm $*"
 status=0
 OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" || status=$?

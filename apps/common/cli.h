@@ -8,18 +8,26 @@
 
 namespace cosmic::apps {
 
+/// The whole of `text` as an integer, or nothing (empty, trailing characters, out of range).
+inline std::optional<long> parse_integer(const std::string& text) {
+  std::size_t used = 0;
+  long n = 0;
+  try {
+    n = std::stol(text, &used);
+  } catch (...) {
+    return std::nullopt;
+  }
+  if (used == 0 || used != text.size())
+    return std::nullopt;
+  return n;
+}
+
 /// Parses the value of an integer option such as "--threads 2"; prints an error naming the
 /// option and returns nothing if the value is not an integer >= min.
 inline std::optional<long> integer_option(const std::string& option, const std::string& value,
                                           long min) {
-  std::size_t used = 0;
-  long n = 0;
-  try {
-    n = std::stol(value, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used == 0 || used != value.size() || n < min) {
+  const auto n = parse_integer(value);
+  if (!n || *n < min) {
     std::cerr << "error: " << option << " needs an integer >= " << min << ", got '" << value
               << "'\n";
     return std::nullopt;

@@ -1,6 +1,10 @@
 // fe2_biaxial: the biaxial specimen as a Cosserat continuum whose material law at every
 // quadrature point is an REV of the DEM specimen (FE2, docs/fe2.md).
-//   mpirun -np N fe2_biaxial [file.prm] [--overwrite]
+//   mpirun -np N fe2_biaxial [file.prm] [--overwrite] [--restart] [--max-steps N]
+//
+// Exit status: 0 finished, 1 bad input or error, 2 stopped with a checkpoint (--max-steps),
+// 128 + signal when stopped by SIGINT, SIGTERM or SIGUSR1 (checkpoint written at the end of the
+// current load step; under mpirun, SIGUSR1 always gives the ranks that time).
 //
 // The DEM subsection holds the entries of dem_biaxial (the same names and meanings): the
 // consolidated specimen they describe is read from the dem_biaxial run in DEM/Output/Directory
@@ -10,8 +14,9 @@
 // DEM/Loading/Final axial strain.
 //
 // Writes <Output/Directory>/response.csv (the dem_biaxial columns where they apply, plus the
-// Newton iterations, cutbacks and the REVs' cost), fe2.pvd + .pvtu/.vtu fields and
-// parameters.prm (as used).
+// Newton iterations, cutbacks and the REVs' cost), newton.csv, fe2.pvd + .pvtu/.vtu fields,
+// parameters.prm (as used) and checkpoint.bin (fe2_checkpoint.h; every Output/Checkpoint
+// interval, at a stop and at the end), from which --restart continues on any rank count.
 #include "../dem/biaxial_parameters.h"
 #include "../macro/app_common.h"
 #include "cosmic/macro/biaxial_scenario.h"
@@ -21,11 +26,14 @@
 #include "cosmic/macro/load_stepping.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
+#include "fe2_checkpoint.h"
 #include "fe2_response.h"
+#include "options.h"
 
 #include <chrono>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/fe2/source_specimen.h>
+#include <csignal>
 #include <deal.II/base/mpi.h>
 #include <iomanip>
 #include <iostream>
@@ -35,6 +43,16 @@ using namespace cosmic;
 using namespace cosmic::macro;
 
 namespace {
+
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void on_signal(int sig) {
+  stop_signal = sig;
+}
+
+/// Thrown after the checkpoint of a requested stop; `status` is the exit status.
+struct Stopped {
+  int status;
+};
 
 /// `subsection Mesh` of the FE2 app: the mesh of the consolidated box and the platens.
 struct MeshParameters {
@@ -82,6 +100,11 @@ void declare(dealii::ParameterHandler& prm) {
   LinearSolverParameters::declare_parameters(prm);
   LoadSteppingParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
+  prm.enter_subsection("Output");
+  prm.declare_entry("Checkpoint interval", "60", dealii::Patterns::Double(0),
+                    "Wall-clock seconds between checkpoints (checkpoint.bin, after a converged "
+                    "step); one is also written at a stop and at the end. 0: only then [s].");
+  prm.leave_subsection();
   ModelFactory::declare_parameters(prm);
 }
 
@@ -96,15 +119,26 @@ std::string hms(double s) {
 int run(int argc, char** argv) {
   const MPI_Comm comm = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-  const auto cl = apps::parse_command_line(argc, argv, "fe2_biaxial.prm");
+  std::string file;
+  bool overwrite = false, restart = false, print = false;
+  long max_steps = -1;
+  apps::Options options("fe2_biaxial");
+  options.positional("file.prm", &file, "parameter file (default: fe2_biaxial.prm)")
+      .flag("--overwrite", &overwrite, "write into a folder that holds results")
+      .flag("--restart", &restart, "continue from <Output/Directory>/checkpoint.bin")
+      .integer("--max-steps", &max_steps, 1,
+               "stop with a checkpoint after N load steps of this run (exit status 2)")
+      .flag("--print-parameters", &print, "print the documented parameters and exit");
+  if (!options.parse(argc, argv))
+    return 0;
   dealii::ParameterHandler prm;
   declare(prm);
-  if (cl.help) {
+  if (print) {
     if (root)
-      prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+      prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
     return 0;
   }
-  apps::read_parameter_file(prm, cl.parameter_file);
+  apps::read_parameter_file(prm, apps::default_parameter_file(file, "fe2_biaxial.prm"));
 
   micro::BiaxialParameters dem;
   micro::BiaxialRunOptions dem_run;
@@ -128,7 +162,10 @@ int run(int argc, char** argv) {
   solver.parse_parameters(prm);
   steps.parse_parameters(prm);
   output.parse_parameters(prm);
-  output.overwrite = output.overwrite || cl.overwrite;
+  output.overwrite = output.overwrite || overwrite;
+  prm.enter_subsection("Output");
+  const double checkpoint_interval = prm.get_double("Checkpoint interval");
+  prm.leave_subsection();
   auto model = ModelFactory::create(prm);
 
   // The consolidated specimen: every rank reads or builds the same one (deterministic).
@@ -180,7 +217,14 @@ int run(int argc, char** argv) {
     try {
       // Mesh and REVs first (and checked), so bad input leaves the output folder alone.
       problem.setup();
-      prepare_output_directory(output.directory, output.overwrite, comm);
+      std::ostringstream short_prm;
+      prm.print_parameters(short_prm, dealii::ParameterHandler::ShortPRM);
+      const std::string checkpoint = (out_dir / "checkpoint.bin").string();
+      Fe2RunRecord resumed;
+      if (restart)
+        resumed = read_fe2_checkpoint(checkpoint, short_prm.str(), problem, rev_model);
+      else
+        prepare_output_directory(output.directory, output.overwrite, comm);
       if (root) {
         std::ostringstream used;
         prm.print_parameters(used, dealii::ParameterHandler::PRM);
@@ -201,30 +245,73 @@ int run(int argc, char** argv) {
       }
       FieldOutput fields(output.directory, "fe2");
       Fe2Response response(problem, scenario, rev_model, dem.pressure);
+      if (restart) {
+        response.restore(resumed.response_csv, resumed.newton_csv);
+        fields.restore(resumed.pvd);
+        problem.pcout() << "Restarted from " << checkpoint << " at step " << resumed.path.step
+                        << " (load factor " << resumed.path.load_factor << ")\n";
+      }
+      // SIGUSR1 too: mpirun forwards it to every rank without killing the job (on SIGINT and
+      // SIGTERM it kills the ranks after odls_base_sigkill_timeout seconds, 1 by default).
+      std::signal(SIGINT, on_signal);
+      std::signal(SIGTERM, on_signal);
+      std::signal(SIGUSR1, on_signal);
       const auto t0 = std::chrono::steady_clock::now();
-      run_load_path(problem, steps, true, [&](const LoadStepInfo& info) {
-        const Fe2Row row = response.record(info);
-        if (root) {
-          write_file_atomically(out_dir / "response.csv", response.csv());
-          write_file_atomically(out_dir / "newton.csv", response.newton_csv());
+      auto last_checkpoint = t0;
+      long steps_this_run = 0;
+      const auto save = [&](const LoadPathState& state) {
+        write_fe2_checkpoint(checkpoint, problem, rev_model,
+                             Fe2RunRecord{state, short_prm.str(), response.csv(),
+                                          response.newton_csv(), fields.records()});
+        last_checkpoint = std::chrono::steady_clock::now();
+      };
+      const auto after_step = [&](const LoadStepInfo& info) {
+        ++steps_this_run;
+        // Agreed by all ranks: a signal on any of them stops all at this step.
+        const int sig = dealii::Utilities::MPI::max(static_cast<int>(stop_signal), comm);
+        const bool limit = max_steps > 0 && steps_this_run >= max_steps;
+        const double since =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint)
+                .count();
+        const bool due = dealii::Utilities::MPI::max(since, comm) >= checkpoint_interval &&
+                         checkpoint_interval > 0;
+        if (sig != 0 || limit || due || info.state.load_factor >= 1.0)
+          save(info.state);
+        if (sig != 0 || (limit && info.state.load_factor < 1.0)) {
+          problem.pcout() << "Stopped at step " << info.step << "; checkpoint written to "
+                          << checkpoint << "; continue with --restart\n";
+          throw Stopped{sig != 0 ? 128 + sig : 2};
         }
-        if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
-          fields.write(problem, info.step, info.load_factor);
-        const double elapsed =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        const double left =
-            info.load_factor > 0 ? elapsed * (1 - info.load_factor) / info.load_factor : 0;
-        std::ostringstream line;
-        line << "step " << std::setw(4) << info.step << "  eps22 " << std::fixed
-             << std::setprecision(3) << 100 * row.eps22 << " %  T22 " << std::setprecision(1)
-             << row.T22 / 1e3 << " kPa  eps_v " << std::setprecision(3) << 100 * row.eps_v
-             << " %  Newton " << info.newton.iterations << "  cutbacks " << info.cutbacks
-             << "  REV fallbacks " << row.rev_fallbacks << "  elapsed " << hms(elapsed)
-             << "  left ~" << hms(left) << '\n';
-        problem.pcout() << line.str();
-      });
+      };
+      run_load_path(
+          problem, steps, true,
+          [&](const LoadStepInfo& info) {
+            const Fe2Row row = response.record(info);
+            if (root) {
+              write_file_atomically(out_dir / "response.csv", response.csv());
+              write_file_atomically(out_dir / "newton.csv", response.newton_csv());
+            }
+            if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
+              fields.write(problem, info.step, info.load_factor);
+            const double elapsed =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double left =
+                info.load_factor > 0 ? elapsed * (1 - info.load_factor) / info.load_factor : 0;
+            std::ostringstream line;
+            line << "step " << std::setw(4) << info.step << "  eps22 " << std::fixed
+                 << std::setprecision(3) << 100 * row.eps22 << " %  T22 " << std::setprecision(1)
+                 << row.T22 / 1e3 << " kPa  eps_v " << std::setprecision(3) << 100 * row.eps_v
+                 << " %  Newton " << info.newton.iterations << "  cutbacks " << info.cutbacks
+                 << "  REV fallbacks " << row.rev_fallbacks << "  elapsed " << hms(elapsed)
+                 << "  left ~" << hms(left) << '\n';
+            problem.pcout() << line.str();
+            after_step(info);
+          },
+          restart ? &resumed.path : nullptr);
       problem.print_timing_summary();
       problem.pcout() << "Results in " << output.directory << "\n";
+    } catch (const Stopped& stop) {
+      return stop.status;
     } catch (const std::exception& e) {
       error = e.what();
     }

@@ -13,7 +13,7 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
                          const fe2::DemRevModel* rev_model, double pressure)
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,newton_iterations,cutbacks,"
-         "line_search_cuts,"
+         "line_search_cuts,residual,stalled,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_dem_steps,rev_seconds,"
          "rev_load_imbalance\n";
   newton_csv_ = "step,iteration,residual\n";
@@ -75,9 +75,11 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   std::ostringstream row;
   row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << r.eps11 << ','
       << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ',' << info.newton.iterations
-      << ',' << info.cutbacks << ',' << info.newton.line_search_cuts << ',' << r.rev_evaluations
-      << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ',' << r.rev_dem_steps << ','
-      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << '\n';
+      << ',' << info.cutbacks << ',' << info.newton.line_search_cuts << ',' << std::setprecision(6)
+      << info.newton.final_residual << ',' << info.newton.stalled << std::setprecision(12) << ','
+      << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
+      << r.rev_dem_steps << ',' << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance
+      << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

@@ -28,6 +28,11 @@ public:
   const std::string& csv() const { return csv_; }
   /// newton.csv: |R_k| of every Newton iteration of every converged step.
   const std::string& newton_csv() const { return newton_csv_; }
+  /// Puts back the tables of a checkpointed run (restart).
+  void restore(std::string csv, std::string newton_csv) {
+    csv_ = std::move(csv);
+    newton_csv_ = std::move(newton_csv);
+  }
 
 private:
   /// Mean of displacement component c over boundary `id` (collective).

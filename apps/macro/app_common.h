@@ -2,6 +2,9 @@
 // Shared main() and command-line handling of the macro apps: `app [file.prm] [--overwrite]`.
 // Without a file, the app's default .prm is taken from the working directory if present,
 // else from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+#include "options.h"
+#include "parameter_file.h"
+
 #include <deal.II/base/mpi.h>
 #include <exception>
 #include <filesystem>
@@ -11,32 +14,30 @@
 
 namespace cosmic::apps {
 
+/// `file` if given, else the app's default .prm from the working directory if present, else
+/// from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+inline std::string default_parameter_file(const std::string& file, const std::string& default_prm) {
+  if (!file.empty())
+    return file;
+  return std::filesystem::exists(default_prm)
+             ? default_prm
+             : std::string(COSMIC_MACRO_APP_DIR) + "/" + default_prm;
+}
+
 struct CommandLine {
   std::string parameter_file;
   bool overwrite = false;
   bool help = false;
 };
 
+/// `app [file.prm] [--overwrite] [--help]` (options.h).
 inline CommandLine parse_command_line(int argc, char** argv, const std::string& default_prm) {
   CommandLine cl;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--overwrite")
-      cl.overwrite = true;
-    else if (a == "--help" || a == "-h")
-      cl.help = true;
-    else if (!a.empty() && a[0] == '-')
-      throw std::invalid_argument("unknown option '" + a + "' (try --help)");
-    else if (cl.parameter_file.empty())
-      cl.parameter_file = a;
-    else
-      throw std::invalid_argument("more than one parameter file given ('" + cl.parameter_file +
-                                  "', '" + a + "')");
-  }
-  if (cl.parameter_file.empty())
-    cl.parameter_file = std::filesystem::exists(default_prm)
-                            ? default_prm
-                            : std::string(COSMIC_MACRO_APP_DIR) + "/" + default_prm;
+  Options o(argc > 0 ? std::filesystem::path(argv[0]).filename().string() : "app");
+  o.positional("file.prm", &cl.parameter_file, "parameter file (default: " + default_prm + ")")
+      .flag("--overwrite", &cl.overwrite, "write into a folder that holds results");
+  cl.help = !o.parse(argc, argv);
+  cl.parameter_file = default_parameter_file(cl.parameter_file, default_prm);
   return cl;
 }
 
@@ -48,14 +49,30 @@ inline std::string relative_to(const std::string& prm_file, const std::string& p
 }
 
 /// The apps' main(): MPI initialized and finalized around `run(argc, argv)`, one thread per
-/// rank; an exception is reported as "<app>: error: <what>" with exit status 1.
+/// rank. An exception is reported as "<app>: error: <what>" with exit status 1. Bad input
+/// (InputError, UsageError) is found alike on every rank: rank 0 reports it and all return.
+/// Any other exception may be one rank's alone (a failed write, a fault): that rank reports
+/// it and, with several ranks, aborts the job, so that no rank waits forever for it.
 template <class Run>
 int mpi_main(const char* app, int argc, char** argv, Run run) {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int size = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   try {
     return run(argc, argv);
+  } catch (const InputError& e) {
+    if (rank == 0)
+      std::cerr << app << ": error: " << e.what() << std::endl;
+    return 1;
+  } catch (const UsageError& e) {
+    if (rank == 0)
+      std::cerr << app << ": error: " << e.what() << std::endl;
+    return 1;
   } catch (const std::exception& e) {
-    std::cerr << app << ": error: " << e.what() << std::endl;
+    std::cerr << app << ": error" << (size > 1 ? " on rank " + std::to_string(rank) : "") << ": "
+              << e.what() << std::endl;
+    if (size > 1)
+      MPI_Abort(MPI_COMM_WORLD, 1);
     return 1;
   }
 }

@@ -389,8 +389,12 @@ NewtonResult CosseratProblem::solve_step(double t) {
       const bool linear = r <= newton_.linear_tolerance * r0;
       const bool residual_ok = r <= newton_.residual_tolerance * r0;
       const bool increment_ok = last_correction <= newton_.increment_tolerance * step_change;
-      if (tiny || linear || (residual_ok && increment_ok)) {
+      // Stalled: two iterations have not halved |R| (a cycle, or a crawl at a jump).
+      const bool stalled = k >= 3 && r > 0.5 * result.residuals[k - 2];
+      if (tiny || linear || (residual_ok && increment_ok) ||
+          (stalled && r <= newton_.stall_residual)) {
         result.converged = true;
+        result.stalled = !(tiny || linear || (residual_ok && increment_ok));
         result.iterations = k;
         return result;
       }

@@ -10,12 +10,15 @@
 namespace cosmic::macro {
 
 void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& params,
-                   bool solve_initial_state, const StepCallback& on_converged_step) {
+                   bool solve_initial_state, const StepCallback& on_converged_step,
+                   const LoadPathState* resume) {
   auto& out = problem.pcout();
   dealii::Timer clock(problem.communicator(), true);
   const double nominal = 1.0 / params.n_steps;
-  double t = 0, dt = nominal;
-  unsigned int step = 0;
+  double t = resume ? resume->load_factor : 0;
+  double dt = resume && resume->increment > 0 ? resume->increment : nominal;
+  unsigned int step = resume ? resume->step : 0;
+  const double t_start = t;
 
   auto attempt = [&](double t_try, unsigned int& cutbacks) {
     while (true) {
@@ -41,25 +44,25 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     }
   };
 
-  auto report = [&](double t_new, const NewtonResult& r, unsigned int cutbacks) {
+  auto report = [&](double t_new, const NewtonResult& r, unsigned int cutbacks, double next) {
     problem.accept_step();
     const double used = clock.wall_time();
-    const double left = t_new > 0 ? used * (1.0 - t_new) / t_new : 0.0;
+    const double left = t_new > t_start ? used * (1.0 - t_new) / (t_new - t_start) : 0.0;
     out << "Step " << std::setw(4) << step << "  t = " << std::setw(8) << t_new << "  Newton its "
         << r.iterations << " (linear " << r.linear_iterations << ")"
         << "  cutbacks " << cutbacks << "  |R| " << std::scientific << std::setprecision(2)
-        << r.final_residual << std::defaultfloat << std::setprecision(4) << "  time " << used
-        << " s, left ~" << left << " s\n";
-    on_converged_step(LoadStepInfo{step, t_new, r, cutbacks});
+        << r.final_residual << (r.stalled ? " (stalled)" : "") << std::defaultfloat
+        << std::setprecision(4) << "  time " << used << " s, left ~" << left << " s\n";
+    on_converged_step(LoadStepInfo{step, t_new, r, cutbacks, LoadPathState{step, t_new, next}});
   };
 
-  if (solve_initial_state) {
+  if (solve_initial_state && !resume) {
     unsigned int cutbacks = 0;
     // At t = 0 there is nothing to cut back: a failure is reported at once.
     const NewtonResult r = problem.solve_step(0.0);
     if (!r.converged)
       throw std::runtime_error("initial state (load factor 0) failed: " + r.failure);
-    report(0.0, r, cutbacks);
+    report(0.0, r, cutbacks, dt);
   }
   while (t < 1.0 - 1e-12) {
     ++step;
@@ -69,8 +72,8 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     t += dt;
     if (1.0 - t < 1e-12)
       t = 1.0;
-    report(t, r, cutbacks);
     dt = std::min(2 * dt, nominal);
+    report(t, r, cutbacks, dt);
   }
 }
 

@@ -45,6 +45,12 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "while it does not lower |R|; the smallest one is taken if none does. A "
                     "response with kinks (contacts of an REV that open or close) otherwise "
                     "makes Newton cycle between two iterates. 0: full corrections [-].");
+  prm.declare_entry("Stall residual", "0", Patterns::Double(0.0, 1e300),
+                    "A step whose iteration has stalled (|R_k| > |R_(k-2)| / 2, from iteration "
+                    "3 on) is accepted if |R_k| <= this, and marked as stalled in the output. A "
+                    "response with jumps (an REV that rearranges between two nearby strains) "
+                    "has a residual floor of the size of the jump, which no step size removes. "
+                    "0: a stalled step is never accepted [N/m].");
   prm.leave_subsection();
 }
 
@@ -57,6 +63,7 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   linear_tolerance = prm.get_double("Linear step tolerance");
   divergence_factor = prm.get_double("Divergence factor");
   line_search_steps = prm.get_integer("Line search steps");
+  stall_residual = prm.get_double("Stall residual");
   prm.leave_subsection();
 }
 

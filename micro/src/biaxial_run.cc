@@ -3,6 +3,7 @@
 #include <cosmic/micro/atomic_file.h>
 #include <cosmic/micro/biaxial_run.h>
 #include <cosmic/micro/binary_io.h>
+#include <cosmic/micro/checked_file.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cosmic/micro/vtk_output.h>
 #include <cstdio>
@@ -32,7 +33,7 @@ std::string response_csv_header() {
 namespace {
 
 constexpr char run_magic[9] = "COSMRUN1";
-constexpr std::uint32_t run_version = 1;
+constexpr std::uint32_t run_version = 2; // 2: size and CRC-32 (checked_file.h)
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0)
@@ -116,9 +117,10 @@ void Runner::prepare_folder() {
 
 void Runner::write_checkpoint() {
   const std::string path = (dir_ / "checkpoint.bin").string();
-  write_file_atomically(path, [&](std::ostream& os) {
-    binary::put_header(os, run_magic, run_version);
+  write_checked_file(path, run_magic, run_version, [&](std::ostream& os) {
     binary::put(os, run_id_);
+    binary::put(os, opt_.response_interval);
+    binary::put(os, opt_.snapshot_strain_interval);
     binary::put(os, consolidation_rows_);
     binary::put(os, compression_rows_);
     binary::put(os, snapshot_times_);
@@ -129,21 +131,37 @@ void Runner::write_checkpoint() {
 
 void Runner::load_checkpoint() {
   const fs::path path = dir_ / "checkpoint.bin";
-  std::ifstream is(path, std::ios::binary);
-  if (!is)
+  if (!fs::exists(path))
     throw std::runtime_error("--restart: no checkpoint '" + path.string() + "'");
+  std::istringstream is(
+      read_checked_file(path.string(), run_magic, run_version, "biaxial run checkpoint"),
+      std::ios::binary);
   try {
-    binary::check_header(is, run_magic, run_version, "cosmic biaxial run checkpoint");
-  } catch (const std::exception& e) {
-    throw std::runtime_error("'" + path.string() + "': " + e.what());
-  }
-  std::uint64_t id = 0;
-  binary::get(is, id, "run id");
-  binary::get(is, consolidation_rows_, "response");
-  binary::get(is, compression_rows_, "response");
-  binary::get(is, snapshot_times_, "snapshot list");
-  try {
+    std::uint64_t id = 0;
+    binary::get(is, id, "run id");
+    if (id != run_id_)
+      throw std::runtime_error("it belongs to a run with other parameters (run id " +
+                               std::to_string(id) + ", these parameters give " +
+                               std::to_string(run_id_) + ")");
+    // The output spacing is part of the run: a restart with another one would mix two.
+    std::int64_t response_interval = 0;
+    double snapshot_interval = 0;
+    binary::get(is, response_interval, "response interval");
+    binary::get(is, snapshot_interval, "snapshot interval");
+    if (response_interval != opt_.response_interval)
+      throw std::runtime_error("'Output/Response interval' was " +
+                               std::to_string(response_interval) + " in the run, is now " +
+                               std::to_string(opt_.response_interval));
+    if (snapshot_interval != opt_.snapshot_strain_interval)
+      throw std::runtime_error("'Output/Snapshot strain interval' was " +
+                               std::to_string(snapshot_interval) + " in the run, is now " +
+                               std::to_string(opt_.snapshot_strain_interval));
+    binary::get(is, consolidation_rows_, "response");
+    binary::get(is, compression_rows_, "response");
+    binary::get(is, snapshot_times_, "snapshot list");
     test_.load(is);
+    if (is.peek() != std::char_traits<char>::eof())
+      throw std::runtime_error("trailing bytes after the state");
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot restart from '" + path.string() + "': " + e.what());
   }

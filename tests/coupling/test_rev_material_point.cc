@@ -10,6 +10,7 @@
 #include <cosmic/coupling/rev_material_point.h>
 #include <cosmic/micro/biaxial.h>
 #include <gtest/gtest.h>
+#include <sstream>
 
 using namespace cosmic;
 using coupling::CosseratKinematics;
@@ -104,6 +105,44 @@ TEST(RevMaterialPoint, RevertRepeatsTheTrialAndCommitKeepsIt) {
         fresh.commit();
       },
       std::logic_error);
+}
+
+// A saved committed state, loaded into an REV built from the same source, answers the next
+// increment bit for bit as the original does (the checkpoint of FE2 runs); a state of
+// another REV is refused.
+TEST(RevMaterialPoint, SavedStateContinuesBitIdentically) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  coupling::RevMaterialParameters params;
+  params.solver = coupling::RevSolver::newton;
+  RevMaterialPoint point(p.sample, r.basis, r.radius, params);
+  CosseratKinematics k;
+  k.strain << -2e-4, 1e-4, -0.5e-4, 1e-4;
+  k.curvature = Vec2(3, -2);
+  ASSERT_TRUE(point.evaluate(k).converged);
+  point.commit();
+  std::stringstream state(std::ios::in | std::ios::out | std::ios::binary);
+  point.save(state);
+
+  RevMaterialPoint copy(p.sample, r.basis, r.radius, params);
+  copy.load(state);
+  EXPECT_EQ(copy.committed_kinematics().strain, k.strain);
+  CosseratKinematics next = k;
+  next.strain(1, 1) -= 2e-4;
+  const auto& a = point.evaluate(next, true);
+  const auto& b = copy.evaluate(next, true);
+  EXPECT_EQ(a.average.stress, b.average.stress);
+  EXPECT_EQ(a.average.couple_stress, b.average.couple_stress);
+  EXPECT_EQ(a.tangent, b.tangent);
+
+  RevMaterialPoint other(p.sample, r.basis == 0 ? 1 : 0, r.radius, params);
+  state.clear();
+  state.seekg(0);
+  if (other.members() != point.members()) {
+    EXPECT_THROW(other.load(state), std::runtime_error);
+  }
+  std::stringstream garbage("not a state");
+  EXPECT_THROW(copy.load(garbage), std::runtime_error);
 }
 
 TEST(RevMaterialPoint, TangentPredictsAFurtherIncrement) {

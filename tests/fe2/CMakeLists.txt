@@ -67,3 +67,25 @@ set_tests_properties(app.fe2_biaxial.refuses.folder_as_parameter_file PROPERTIES
 add_test(NAME app.fe2_biaxial.refuses.missing_file
          COMMAND ${expect} "no_such.prm" 1 $<TARGET_FILE:fe2_biaxial> ${work}/no_such.prm)
 set_tests_properties(app.fe2_biaxial.refuses.missing_file PROPERTIES ENVIRONMENT "${_fe2_env}")
+
+# Checkpoints: a run stopped on 1 or 2 ranks and restarted on 1 gives the uninterrupted
+# 1-rank response (bit for bit on the same rank count); other parameters and a corrupted
+# checkpoint are refused.
+foreach(np_stop 1 2)
+  add_test(NAME app.fe2_biaxial.restart_np${np_stop}_to_np1
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:fe2_biaxial>
+                   ${COSMIC_MPIEXEC} ${small} ${work} ${np_stop} 1
+                   ${work}/output/fe2_small/response.csv
+                   ${CMAKE_CURRENT_SOURCE_DIR}/check_response.py
+           WORKING_DIRECTORY ${work})
+  set_tests_properties(app.fe2_biaxial.restart_np${np_stop}_to_np1 PROPERTIES
+                       ENVIRONMENT "${_fe2_env}" FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300
+                       PROCESSORS ${np_stop})
+endforeach()
+add_test(NAME app.fe2_biaxial.signal_checkpoint_restart
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_restart.sh $<TARGET_FILE:fe2_biaxial>
+                 ${COSMIC_MPIEXEC} ${small} ${work}
+         WORKING_DIRECTORY ${work})
+set_tests_properties(app.fe2_biaxial.signal_checkpoint_restart PROPERTIES
+                     ENVIRONMENT "${_fe2_env}" FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300
+                     PROCESSORS 2)

@@ -31,7 +31,7 @@ cosmic_macro_gtest(test_macro_fe MacroExact
 cosmic_macro_gtest(test_macro_fe MacroSolver
   ManufacturedRatesQ2Q1Decoupled ManufacturedRatesQ2Q1Coupled ManufacturedRatesQ2Q2Coupled
   CutbackRecoversAndHistorySurvivesRejectedSteps
-  RunStopsWhenCutbacksAreExhausted)
+  RunStopsWhenCutbacksAreExhausted StalledStepIsAcceptedOnlyBelowTheStallResidual)
 
 # Every gtest case of the two executables above is registered: a check that fails otherwise.
 foreach(exe test_macro_constitutive test_macro_fe)
@@ -102,6 +102,16 @@ if(TARGET macro_biaxial)
   cosmic_macro_app_test(macro_biaxial.fails_part_way failure "strain limit exceeded"
     COMMAND ${_bi} ${_apps_dir}/fails_part_way.prm --overwrite
     FILE fails_part_way/stress_strain.csv FILE_REGEX "\n2,")
+  # A fault on one rank of two (rank 0 cannot write its table: a folder is in the way) stops
+  # the whole job with a non-zero exit and names the rank; before, rank 1 waited forever.
+  file(WRITE ${_work}/fault_rank0.prm
+       "include ${_apps_dir}/biaxial_small.prm\nsubsection Output\n set Directory = fault_rank0\nend\n")
+  file(MAKE_DIRECTORY ${_work}/fault_rank0/stress_strain.csv)
+  cosmic_macro_app_test(macro_biaxial.fault.one_rank_fails failure "error on rank 0"
+    COMMAND ${COSMIC_MPIEXEC} ${COSMIC_MPIEXEC_FLAGS} -np 2 ${_bi} ${_work}/fault_rank0.prm
+            --overwrite)
+  set_tests_properties(app.macro_biaxial.fault.one_rank_fails PROPERTIES TIMEOUT 60
+                       PROCESSORS 2)
 endif()
 
 if(TARGET macro_convergence)

@@ -149,3 +149,55 @@ TEST(MacroSolver, RunStopsWhenCutbacksAreExhausted) {
   EXPECT_EQ(accepted, 0u);
   EXPECT_TRUE(model.committed_increments.empty()); // nothing unconverged was committed
 }
+
+namespace {
+/// Linear law whose stress jumps by +-jump I between consecutive evaluations: a response
+/// with a floor of the residual (as an REV that switches between two equilibria), which
+/// Newton cannot go below at any step size.
+class JumpingModel : public LinearCosserat {
+public:
+  JumpingModel(const CosseratElasticConstants& c, double jump) : LinearCosserat(c), jump_(jump) {}
+  void evaluate(const ConstitutiveInputs& in, ConstitutiveOutputs& out) override {
+    LinearCosserat::evaluate(in, out);
+    sign_ = -sign_;
+    for (std::size_t q = 0; q < in.size(); ++q)
+      for (unsigned int i = 0; i < 2; ++i)
+        out.stress[q][i][i] += sign_ * jump_;
+  }
+
+private:
+  double jump_, sign_ = 1;
+};
+
+NewtonResult jumping_step(double stall_residual) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialScenario scenario(smooth_specimen());
+  JumpingModel model(law, 1e-6);
+  NewtonParameters newton;
+  newton.stall_residual = stall_residual;
+  newton.line_search_steps = 0;
+  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
+  problem.setup();
+  return problem.solve_step(1.0);
+}
+} // namespace
+
+// The stall rule accepts a step only when the iteration has stopped reducing |R| and |R| is
+// below the stated bound; it is off by default, and the step is then rejected.
+TEST(MacroSolver, StalledStepIsAcceptedOnlyBelowTheStallResidual) {
+  const NewtonResult strict = jumping_step(0.0);
+  EXPECT_FALSE(strict.converged);
+  ASSERT_GE(strict.residuals.size(), 4u);
+  const double floor = strict.residuals.back();
+  EXPECT_GT(floor, 1e-7); // the jump keeps |R| up: the default rule cannot converge
+
+  const NewtonResult below = jumping_step(0.5 * floor);
+  EXPECT_FALSE(below.converged);
+
+  const NewtonResult stalled = jumping_step(4 * floor);
+  EXPECT_TRUE(stalled.converged);
+  EXPECT_TRUE(stalled.stalled);
+  EXPECT_GE(stalled.iterations, 3u);
+  EXPECT_LE(stalled.final_residual, 4 * floor);
+  EXPECT_GT(stalled.final_residual, 0.5 * stalled.residuals[stalled.iterations - 2]);
+}

@@ -13,6 +13,7 @@ add_executable(test_micro
   test_overlap_derivatives.cc
   test_static_equilibrium.cc
   test_atomic_file.cc
+  test_checked_file.cc
   test_snapshot_io.cc
   test_vtk_output.cc
 )

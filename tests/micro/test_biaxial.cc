@@ -164,6 +164,51 @@ TEST(BiaxialRun, RestartWritesTheSameResultsAsAnUninterruptedRun) {
   }
 }
 
+// A corrupt checkpoint is refused, never used (before the checksum, most single-byte flips
+// restarted silently with other results, some crashed); so is a restart with another output
+// spacing, which would mix two in one folder.
+TEST(BiaxialRun, CorruptCheckpointOrOtherOutputSpacingIsRefused) {
+  BiaxialParameters p = small(100);
+  BiaxialRunOptions o;
+  std::ostringstream quiet;
+  o.log = &quiet;
+  o.progress_interval = 1e9;
+  o.output_directory = fresh_dir("corrupt").string();
+  o.max_steps = 20;
+  {
+    BiaxialTest t(p);
+    ASSERT_EQ(run_biaxial(t, o), RunStatus::stopped);
+  }
+  const fs::path cp = fs::path(o.output_directory) / "checkpoint.bin";
+  const std::string good = slurp(cp);
+  ASSERT_GT(good.size(), 1000u);
+  o.restart = true;
+  const auto restart_error = [&](const BiaxialRunOptions& opt) -> std::string {
+    BiaxialTest t(p);
+    try {
+      run_biaxial(t, opt);
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (int i = 0; i < 20; ++i) {
+    std::string bad = good;
+    const std::size_t at = (i * 7919 + 13) % bad.size();
+    bad[at] = static_cast<char>(bad[at] ^ 0x5a);
+    std::ofstream(cp, std::ios::binary | std::ios::trunc) << bad;
+    const std::string e = restart_error(o);
+    EXPECT_NE(e, "") << "a flip of byte " << at << " was accepted";
+    EXPECT_NE(e.find("checkpoint.bin"), std::string::npos) << e;
+  }
+  std::ofstream(cp, std::ios::binary | std::ios::trunc) << good;
+  BiaxialRunOptions other = o;
+  other.snapshot_strain_interval *= 2;
+  EXPECT_NE(restart_error(other).find("Output/Snapshot strain interval"), std::string::npos)
+      << restart_error(other);
+  EXPECT_EQ(restart_error(o), ""); // the intact checkpoint restarts
+}
+
 TEST(BiaxialRun, RefusesToOverwriteResults) {
   BiaxialParameters p = small(100);
   BiaxialRunOptions o;

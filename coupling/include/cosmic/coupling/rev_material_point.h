@@ -48,6 +48,7 @@
 #include <cosmic/micro/static_contacts.h>
 #include <cosmic/micro/static_equilibrium.h>
 #include <cstdint>
+#include <iosfwd>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -178,6 +179,14 @@ public:
   void commit();
   /// The trial state is dropped; the next evaluation starts from the committed state again.
   void revert();
+
+  /// The committed state (grains and kinematics), for checkpoints. What the constructor
+  /// derives from the source (membership, boundary, constraints) is not written: load() goes
+  /// into an REV constructed from the same source, basis and parameters.
+  void save(std::ostream& os) const;
+  /// Restores what save() wrote and drops any trial state. Throws std::runtime_error if the
+  /// state does not fit this REV (another grain count).
+  void load(std::istream& is);
 
   /// (T11, T12, T21, T22, m1, m2) of an average: the rows of the tangent.
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);

@@ -14,6 +14,7 @@
 #include "cosmic/macro/parameters.h"
 #include "cosmic/macro/scenario.h"
 
+#include <array>
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
@@ -40,8 +41,9 @@ struct NewtonResult {
   double initial_residual = 0;
   double final_residual = 0;
   unsigned int line_search_cuts = 0; ///< halvings of corrections, summed over the step
-  std::vector<double> residuals;     ///< |R_k| of every iteration k (the rate is visible)
-  std::string failure;               ///< why it did not converge (empty if converged)
+  bool stalled = false;          ///< accepted by the stall rule (NewtonParameters::stall_residual)
+  std::vector<double> residuals; ///< |R_k| of every iteration k (the rate is visible)
+  std::string failure;           ///< why it did not converge (empty if converged)
 };
 
 /// Wall-clock seconds (this rank) spent in each phase, summed over the life of the problem.
@@ -82,6 +84,13 @@ public:
   bool assemble(bool with_matrix);
   /// Solves the current linear system once (benchmarks); returns Krylov iterations.
   unsigned int solve_linear_system();
+
+  /// The converged solution at the locally owned DoFs as {x, y, component, value} records
+  /// (x, y: the DoF's support point): independent of the partition, for checkpoints.
+  std::vector<std::array<double, 4>> owned_nodal_values() const;
+  /// Makes `records` (of every DoF, written on any number of ranks) the converged solution.
+  /// Throws std::runtime_error naming the DoF if a locally owned one has no record.
+  void set_nodal_values(const std::vector<std::array<double, 4>>& records);
 
   const dealii::DoFHandler<2>& dof_handler() const { return dof_handler_; }
   const dealii::parallel::distributed::Triangulation<2>& triangulation() const { return tria_; }

@@ -26,6 +26,13 @@ public:
   /// value shown by ParaView's time control (e.g. the load factor).
   void write(const CosseratProblem& problem, unsigned int step, double time);
 
+  /// The (time, .pvtu) entries of the .pvd index (rank 0), for checkpoints; restore() puts
+  /// them back in a restarted run.
+  const std::vector<std::pair<double, std::string>>& records() const { return records_; }
+  void restore(std::vector<std::pair<double, std::string>> records) {
+    records_ = std::move(records);
+  }
+
 private:
   std::string directory_, basename_;
   std::vector<std::pair<double, std::string>> records_;

@@ -20,19 +20,31 @@
 
 namespace cosmic::macro {
 
+/// Where a load path stands after an accepted step: enough to continue it (checkpoints).
+struct LoadPathState {
+  unsigned int step = 0;  ///< the last accepted step (0: the initial state)
+  double load_factor = 0; ///< its load factor
+  double increment = 0;   ///< the next step's increment (after growth); 0: the nominal one
+};
+
 struct LoadStepInfo {
   unsigned int step = 0;     ///< 0 = initial state (load factor 0), then 1, 2, ...
   double load_factor = 0;    ///< t in [0, 1]
   NewtonResult newton;       ///< of the accepted attempt
   unsigned int cutbacks = 0; ///< rejected attempts before this step was accepted
+  LoadPathState state;       ///< the path after this step
 };
 
 using StepCallback = std::function<void(const LoadStepInfo&)>;
 
 /// @param solve_initial_state  solve t = 0 first (e.g. the confining pressure alone) and
 ///                             report it as step 0.
+/// @param resume               continue a path from this state (the problem holds its
+///                             converged solution and history); the initial state is then
+///                             not solved again.
 /// @throws std::runtime_error  if a step still fails after the allowed cutbacks.
 void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& params,
-                   bool solve_initial_state, const StepCallback& on_converged_step);
+                   bool solve_initial_state, const StepCallback& on_converged_step,
+                   const LoadPathState* resume = nullptr);
 
 } // namespace cosmic::macro

@@ -27,6 +27,7 @@ struct NewtonParameters {
   double linear_tolerance = 1e-9;     ///< |R_k| <= this |R_0| alone is enough ("linear step")
   double divergence_factor = 1e4;     ///< |R_k| > this |R_0| means divergence
   unsigned int line_search_steps = 6; ///< halvings of a correction that raises |R| (0: none)
+  double stall_residual = 0;          ///< a stalled iteration with |R_k| <= this is accepted
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
 };

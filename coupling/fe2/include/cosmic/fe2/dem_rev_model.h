@@ -54,6 +54,9 @@ public:
 
   std::size_t size() const { return points_.size(); }
   const coupling::RevMaterialPoint& point(std::size_t q) const { return points_[q]; }
+  /// The committed state of point q (RevMaterialPoint::save / load), for checkpoints.
+  void save_point(std::size_t q, std::ostream& os) const { points_[q].save(os); }
+  void load_point(std::size_t q, std::istream& is) { points_[q].load(is); }
   int basis_grain(std::size_t q) const { return basis_[q]; }
   const coupling::RevMaterialResponse& response(std::size_t q) const { return responses_[q]; }
   const RevStatistics& last_statistics() const { return statistics_; }

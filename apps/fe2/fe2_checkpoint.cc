@@ -1,0 +1,222 @@
+#include "fe2_checkpoint.h"
+
+#include <cmath>
+#include <cstring>
+#include <cosmic/fe2/dem_rev_model.h>
+#include <cosmic/micro/binary_io.h>
+#include <cosmic/micro/checked_file.h>
+#include <deal.II/base/mpi.h>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::macro {
+
+namespace {
+
+constexpr char magic[9] = "COSMFE2C";
+constexpr std::uint32_t version = 1;
+
+void put_text(std::ostream& os, const std::string& s) {
+  micro::binary::put(os, std::vector<char>(s.begin(), s.end()));
+}
+std::string get_text(std::istream& is, const char* what) {
+  std::vector<char> v;
+  micro::binary::get(is, v, what);
+  return {v.begin(), v.end()};
+}
+
+/// Every rank's `mine`, on rank 0 (empty elsewhere).
+std::vector<std::string> gather(MPI_Comm comm, const std::string& mine) {
+  const int n = static_cast<int>(dealii::Utilities::MPI::n_mpi_processes(comm));
+  const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  int size = static_cast<int>(mine.size());
+  std::vector<int> sizes(n), offsets(n);
+  MPI_Gather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, comm);
+  std::string all;
+  if (root) {
+    for (int r = 1; r < n; ++r)
+      offsets[r] = offsets[r - 1] + sizes[r - 1];
+    all.resize(static_cast<std::size_t>(offsets[n - 1] + sizes[n - 1]));
+  }
+  MPI_Gatherv(mine.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, 0,
+              comm);
+  std::vector<std::string> pieces;
+  if (root)
+    for (int r = 0; r < n; ++r)
+      pieces.push_back(all.substr(offsets[r], sizes[r]));
+  return pieces;
+}
+
+std::pair<long long, long long> key(double x, double y) {
+  return {std::llround(x * 1e10), std::llround(y * 1e10)};
+}
+
+/// "path/entry" -> value of a ShortPRM text.
+std::map<std::string, std::string> entries(const std::string& prm) {
+  std::map<std::string, std::string> e;
+  std::vector<std::string> path;
+  std::istringstream in(prm);
+  for (std::string line; std::getline(in, line);) {
+    const auto b = line.find_first_not_of(" \t");
+    if (b == std::string::npos)
+      continue;
+    line = line.substr(b);
+    if (line.rfind("subsection ", 0) == 0)
+      path.push_back(line.substr(11));
+    else if (line == "end" && !path.empty())
+      path.pop_back();
+    else if (line.rfind("set ", 0) == 0) {
+      const auto eq = line.find('=');
+      std::string name = line.substr(4, eq - 4), value = line.substr(eq + 1);
+      name.erase(name.find_last_not_of(' ') + 1);
+      value.erase(0, value.find_first_not_of(' '));
+      std::string full;
+      for (const auto& p : path)
+        full += p + "/";
+      e[full + name] = value;
+    }
+  }
+  return e;
+}
+
+/// The first entry that differs between the checkpointed run and this one ("" if none).
+/// Threads per rank do not change the results and may differ.
+std::string first_difference(const std::string& was, const std::string& now) {
+  const auto a = entries(was), b = entries(now);
+  for (const auto& [name, value] : b) {
+    if (name.size() >= 7 && name.compare(name.size() - 7, 7, "Threads") == 0)
+      continue;
+    const auto it = a.find(name);
+    const std::string old = it == a.end() ? "(not set)" : it->second;
+    if (old != value)
+      return "'" + name + "' was " + old + " in the checkpointed run, is " + value + " now";
+  }
+  for (const auto& [name, value] : a)
+    if (!b.count(name))
+      return "'" + name + "' was " + value + " in the checkpointed run, is not set now";
+  return "";
+}
+
+} // namespace
+
+void write_fe2_checkpoint(const std::string& path, const CosseratProblem& problem,
+                          const fe2::DemRevModel* revs, const Fe2RunRecord& record) {
+  const MPI_Comm comm = problem.communicator();
+  std::ostringstream nodal(std::ios::binary), points(std::ios::binary);
+  const auto values = problem.owned_nodal_values();
+  nodal.write(reinterpret_cast<const char*>(values.data()),
+              static_cast<std::streamsize>(values.size() * sizeof(values[0])));
+  const std::size_t n_local = revs ? revs->size() : 0;
+  for (std::size_t q = 0; q < n_local; ++q) {
+    const auto& x = problem.point_inputs().position[q];
+    std::ostringstream state(std::ios::binary);
+    revs->save_point(q, state);
+    micro::binary::put(points, x[0]);
+    micro::binary::put(points, x[1]);
+    put_text(points, state.str());
+  }
+  const auto all_nodal = gather(comm, nodal.str());
+  const auto all_points = gather(comm, points.str());
+  const auto n_points = dealii::Utilities::MPI::sum<std::uint64_t>(n_local, comm);
+  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+    micro::write_checked_file(path, magic, version, [&](std::ostream& os) {
+      using micro::binary::put;
+      put_text(os, record.parameters);
+      put(os, record.path);
+      put_text(os, record.response_csv);
+      put_text(os, record.newton_csv);
+      put(os, static_cast<std::uint64_t>(record.pvd.size()));
+      for (const auto& [t, file] : record.pvd) {
+        put(os, t);
+        put_text(os, file);
+      }
+      std::string nodal_bytes;
+      for (const auto& piece : all_nodal)
+        nodal_bytes += piece;
+      put_text(os, nodal_bytes);
+      put(os, n_points);
+      for (const auto& piece : all_points)
+        os.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+    });
+  MPI_Barrier(comm); // the file is complete before any rank goes on (and may stop)
+}
+
+Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& parameters,
+                                 CosseratProblem& problem, fe2::DemRevModel* revs) {
+  const MPI_Comm comm = problem.communicator();
+  Fe2RunRecord record;
+  // Every rank reads and checks the file; a refusal is the same on every rank.
+  std::istringstream is(micro::read_checked_file(path, magic, version, "FE2 checkpoint"),
+                        std::ios::binary);
+  const auto fail = [&](const std::string& why) {
+    return std::runtime_error("cannot restart from '" + path + "': " + why);
+  };
+  using micro::binary::get;
+  std::map<std::pair<long long, long long>, std::string> states;
+  std::uint64_t n_points = 0;
+  try {
+    record.parameters = get_text(is, "parameters");
+    const std::string diff = first_difference(record.parameters, parameters);
+    if (!diff.empty())
+      throw std::runtime_error(diff);
+    get(is, record.path, "load path");
+    record.response_csv = get_text(is, "response table");
+    record.newton_csv = get_text(is, "Newton table");
+    std::uint64_t n_pvd = 0;
+    get(is, n_pvd, "field index");
+    for (std::uint64_t i = 0; i < n_pvd && is; ++i) {
+      double t = 0;
+      get(is, t, "field index");
+      record.pvd.emplace_back(t, get_text(is, "field index"));
+    }
+    const std::string nodal = get_text(is, "solution");
+    if (nodal.size() % sizeof(std::array<double, 4>) != 0)
+      throw std::runtime_error("solution records of " + std::to_string(nodal.size()) + " bytes");
+    std::vector<std::array<double, 4>> values(nodal.size() / sizeof(std::array<double, 4>));
+    std::memcpy(values.data(), nodal.data(), nodal.size());
+    if (values.size() != problem.n_dofs())
+      throw std::runtime_error("it holds " + std::to_string(values.size()) +
+                               " solution values, this mesh has " +
+                               std::to_string(problem.n_dofs()) + " DoFs");
+    problem.set_nodal_values(values);
+    get(is, n_points, "REV count");
+    for (std::uint64_t i = 0; i < n_points; ++i) {
+      double x = 0, y = 0;
+      get(is, x, "REV position");
+      get(is, y, "REV position");
+      states[key(x, y)] = get_text(is, "REV state");
+    }
+    if (is.peek() != std::char_traits<char>::eof())
+      throw std::runtime_error("trailing bytes after the REV states");
+  } catch (const std::runtime_error& e) {
+    throw fail(e.what());
+  }
+  const std::size_t n_local = revs ? revs->size() : 0;
+  if (dealii::Utilities::MPI::sum<std::uint64_t>(n_local, comm) != n_points)
+    throw fail("it holds " + std::to_string(n_points) + " REV states, this run has " +
+               std::to_string(dealii::Utilities::MPI::sum<std::uint64_t>(n_local, comm)) +
+               " quadrature points with REVs");
+  std::string error;
+  for (std::size_t q = 0; q < n_local && error.empty(); ++q) {
+    const auto& x = problem.point_inputs().position[q];
+    const auto it = states.find(key(x[0], x[1]));
+    try {
+      if (it == states.end())
+        throw std::runtime_error("no state");
+      std::istringstream state(it->second, std::ios::binary);
+      revs->load_point(q, state);
+    } catch (const std::exception& e) {
+      std::ostringstream s;
+      s << "REV at (" << x[0] << ", " << x[1] << ") m: " << e.what();
+      error = s.str();
+    }
+  }
+  // Agreed: if one rank cannot restore its REVs, every rank stops.
+  const int failed = dealii::Utilities::MPI::max(error.empty() ? 0 : 1, comm);
+  if (failed)
+    throw fail(error.empty() ? "an REV state on another rank does not fit" : error);
+  return record;
+}
+
+} // namespace cosmic::macro

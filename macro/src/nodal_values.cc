@@ -1,0 +1,72 @@
+// CosseratProblem's solution as partition-independent records (support point, component).
+#include "cosmic/macro/cosserat_problem.h"
+
+#include <cmath>
+#include <deal.II/dofs/dof_tools.h>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace cosmic::macro {
+
+using namespace dealii;
+
+namespace {
+/// Support points on a grid of 1e-10 m: the same point computed on another partition has
+/// the same key.
+using Key = std::tuple<int, long long, long long>;
+Key key(double x, double y, int component) {
+  return {component, std::llround(x * 1e10), std::llround(y * 1e10)};
+}
+
+/// For every locally relevant DoF: its component (u1 = 0, u2 = 1, phi = 2).
+std::map<types::global_dof_index, int> components(const DoFHandler<2>& dofs) {
+  std::map<types::global_dof_index, int> c;
+  for (unsigned int k = 0; k < 3; ++k) {
+    ComponentMask mask(3, false);
+    mask.set(k, true);
+    for (const auto i : DoFTools::extract_dofs(dofs, mask))
+      c[i] = static_cast<int>(k);
+  }
+  return c;
+}
+} // namespace
+
+std::vector<std::array<double, 4>> CosseratProblem::owned_nodal_values() const {
+  std::map<types::global_dof_index, Point<2>> points;
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, points);
+  const auto component = components(dof_handler_);
+  std::vector<std::array<double, 4>> records;
+  records.reserve(owned_.n_elements());
+  for (const auto i : owned_) {
+    const Point<2>& x = points.at(i);
+    records.push_back({x[0], x[1], double(component.at(i)), converged_solution_(i)});
+  }
+  return records;
+}
+
+void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>& records) {
+  std::map<Key, double> value;
+  for (const auto& r : records)
+    value[key(r[0], r[1], static_cast<int>(r[2]))] = r[3];
+  std::map<types::global_dof_index, Point<2>> points;
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, points);
+  const auto component = components(dof_handler_);
+  for (const auto i : owned_) {
+    const Point<2>& x = points.at(i);
+    const auto it = value.find(key(x[0], x[1], component.at(i)));
+    if (it == value.end()) {
+      std::ostringstream s;
+      s << "no value for DoF " << i << " (component " << component.at(i) << " at (" << x[0]
+        << ", " << x[1] << ") m): the records belong to another mesh or element";
+      throw std::runtime_error(s.str());
+    }
+    converged_solution_(i) = it->second;
+  }
+  converged_solution_.compress(VectorOperation::insert);
+  solution_ = converged_solution_;
+  solution_ghosted_ = solution_;
+}
+
+} // namespace cosmic::macro
