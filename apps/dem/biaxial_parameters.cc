@@ -23,7 +23,7 @@ void declare_biaxial_parameters(ParameterHandler& prm) {
   prm.declare_entry("Height to width ratio", num(d.height_to_width), Patterns::Double(),
                     "Box height / width [-], > 0 (the seed uses 2).");
   prm.declare_entry("Number of grains", std::to_string(d.grains), Patterns::Integer(),
-                    "Target number of Voronoi grains, >= 1 (the result is within a few %).");
+                    "Target number of Voronoi grains, >= 50 (the result is within a few %).");
   prm.declare_entry("Disorder", num(d.disorder), Patterns::Double(),
                     "Perturbation of the hexagonal seed lattice, 0..1 [-]: 0 gives regular "
                     "hexagons, larger values a wider size distribution.");
@@ -165,7 +165,8 @@ void parse_biaxial_parameters(ParameterHandler& prm, micro::BiaxialParameters& p
     Reader r(prm, "Specimen");
     p.width = r.positive("Width");
     p.height_to_width = r.positive("Height to width ratio");
-    p.grains = static_cast<int>(r.at_least("Number of grains", 1));
+    // Fewer grains make a specimen a few grains wide, without a bulk (a "peak" of 3 grains).
+    p.grains = static_cast<int>(r.at_least("Number of grains", 50));
     p.disorder = r.in_range("Disorder", 0, 1, false, false);
     p.seed = static_cast<std::uint64_t>(r.prm().get_integer("Random seed"));
     p.density = r.positive("Density");

@@ -8,6 +8,7 @@
 // 3 numerical blow-up, 130/143 interrupted by SIGINT/SIGTERM (checkpoint written).
 #include "biaxial_parameters.h"
 #include "cli.h"
+#include "folder_lock.h"
 
 #include <csignal>
 #include <iostream>
@@ -88,6 +89,7 @@ int main(int argc, char** argv) {
     std::ostringstream os;
     prm.print_parameters(os, dealii::ParameterHandler::PRM);
     run.parameters_text = os.str();
+    const apps::FolderLock lock(run.output_directory, "dem_biaxial");
     const micro::RunStatus status = micro::run_biaxial(test, run);
     if (status == micro::RunStatus::stopped && stop_signal != 0)
       return 128 + stop_signal;

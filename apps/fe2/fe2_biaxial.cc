@@ -220,6 +220,7 @@ int run(int argc, char** argv) {
       std::ostringstream short_prm;
       prm.print_parameters(short_prm, dealii::ParameterHandler::ShortPRM);
       const std::string checkpoint = (out_dir / "checkpoint.bin").string();
+      const auto lock = apps::lock_output_folder(output.directory, "fe2_biaxial", comm);
       Fe2RunRecord resumed;
       if (restart)
         resumed = read_fe2_checkpoint(checkpoint, short_prm.str(), problem, rev_model);

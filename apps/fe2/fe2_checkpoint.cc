@@ -1,10 +1,10 @@
 #include "fe2_checkpoint.h"
 
 #include <cmath>
-#include <cstring>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/checked_file.h>
+#include <cstring>
 #include <deal.II/base/mpi.h>
 #include <map>
 #include <sstream>

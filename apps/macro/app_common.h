@@ -2,6 +2,7 @@
 // Shared main() and command-line handling of the macro apps: `app [file.prm] [--overwrite]`.
 // Without a file, the app's default .prm is taken from the working directory if present,
 // else from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+#include "folder_lock.h"
 #include "options.h"
 #include "parameter_file.h"
 
@@ -9,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +48,25 @@ inline std::string relative_to(const std::string& prm_file, const std::string& p
   if (path.empty() || std::filesystem::path(path).is_absolute())
     return path;
   return (std::filesystem::path(prm_file).parent_path() / path).lexically_normal().string();
+}
+
+/// Rank 0 takes the lock of the output folder (folder_lock.h) for the life of the returned
+/// object; a refusal is thrown on every rank.
+inline std::unique_ptr<FolderLock> lock_output_folder(const std::string& folder,
+                                                      const std::string& app, MPI_Comm comm) {
+  std::unique_ptr<FolderLock> lock;
+  std::string error;
+  if (dealii::Utilities::MPI::this_mpi_process(comm) == 0) {
+    try {
+      lock = std::make_unique<FolderLock>(folder, app);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  error = dealii::Utilities::MPI::broadcast(comm, error, 0);
+  if (!error.empty())
+    throw std::runtime_error(error);
+  return lock;
 }
 
 /// The apps' main(): MPI initialized and finalized around `run(argc, argv)`, one thread per

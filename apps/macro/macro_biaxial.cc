@@ -71,6 +71,7 @@ int run(int argc, char** argv) {
       // Build (and check) the mesh before touching the output folder, so bad input leaves the
       // file system alone.
       problem.setup();
+      const auto lock = cosmic::apps::lock_output_folder(output.directory, "macro_biaxial", comm);
       prepare_output_directory(output.directory, output.overwrite, comm);
       const std::filesystem::path dir(output.directory);
       if (root) {

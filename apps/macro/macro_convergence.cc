@@ -63,6 +63,7 @@ int run(int argc, char** argv) {
   const double min_phi = prm.get_double("Minimum rate phi");
   prm.leave_subsection();
 
+  const auto lock = cosmic::apps::lock_output_folder(output.directory, "macro_convergence", comm);
   prepare_output_directory(output.directory, output.overwrite, comm);
   const auto levels = run_convergence_study(comm, s, false);
   dealii::ConvergenceTable table;

@@ -71,6 +71,10 @@ void parse(ParameterHandler& prm, cosmic::coupling::RevStudyOptions& o) {
   }
   if (o.sizes.empty())
     throw InputError("REV/Sizes", "give at least one size");
+  for (std::size_t i = 0; i < o.sizes.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (o.sizes[i] == o.sizes[j])
+        throw InputError("REV/Sizes", "size " + std::to_string(o.sizes[i]) + " is given twice");
   o.basis_count = prm.get_integer("Number of basis particles");
   if (o.basis_count < 1)
     throw InputError("REV/Number of basis particles", "must be >= 1");

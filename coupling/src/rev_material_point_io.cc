@@ -27,8 +27,8 @@ void RevMaterialPoint::load(std::istream& is) {
   micro::binary::get(is, k.curvature, "REV curvature");
   micro::Sample s = micro::Sample::load(is);
   if (s.size() != committed_.size())
-    throw std::runtime_error("REV state of " + std::to_string(s.size()) +
-                             " grains for an REV of " + std::to_string(committed_.size()));
+    throw std::runtime_error("REV state of " + std::to_string(s.size()) + " grains for an REV of " +
+                             std::to_string(committed_.size()));
   committed_ = std::move(s);
   committed_kinematics_ = k;
   revert();

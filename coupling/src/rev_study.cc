@@ -139,8 +139,6 @@ void run_rev_study(const RevStudyOptions& o) {
   const fs::path in(o.input_directory);
   const Response response = read_response(in / "response.csv");
   const std::vector<fs::path> files = list_snapshots(in / "snapshots");
-  prepare_output(o);
-  const fs::path out(o.output_directory);
 
   // Reference state: snapshot 0 fixes the run, the basis particles and the memberships.
   if (files.front().filename() != "snapshot_0000.bin")
@@ -149,6 +147,16 @@ void run_rev_study(const RevStudyOptions& o) {
         "' is missing (the first snapshot there is '" + files.front().filename().string() + "')");
   const micro::ContactNetworkSnapshot ref = micro::read_snapshot(files.front().string());
   const double d = mean_equal_area_diameter(ref);
+  // An REV must fit in the specimen: its diameter n d below the longer side of the box.
+  const double box = std::max(ref.wall_position[1] - ref.wall_position[0],
+                              ref.wall_position[3] - ref.wall_position[2]);
+  for (int n : o.sizes)
+    if (n * d >= box)
+      throw std::runtime_error("'REV/Sizes': REV_" + std::to_string(n) + " (diameter " +
+                               std::to_string(n * d) + " m) does not fit in the specimen (" +
+                               std::to_string(box) + " m along its longer side)");
+  prepare_output(o);
+  const fs::path out(o.output_directory);
   const std::vector<int> basis =
       select_basis_particles(ref.centre, ref.wall_position, o.basis_count, o.wall_margin * d);
   RevSet revs;

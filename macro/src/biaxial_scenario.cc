@@ -94,15 +94,23 @@ void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
     if (!std::filesystem::is_regular_file(file))
       throw std::runtime_error("mesh file '" + file + "' does not exist or is not a file");
     std::ifstream in(file);
+    // Read into a serial triangulation first: it takes triangles too, which are then refused
+    // by name (p4est, behind the distributed one, crashes on them).
+    Triangulation<2> serial;
     GridIn<2> grid_in;
-    grid_in.attach_triangulation(tria);
+    grid_in.attach_triangulation(serial);
     try {
       grid_in.read_msh(in);
     } catch (const std::exception& e) {
       throw std::runtime_error("cannot read gmsh mesh '" + file + "' (malformed?): " + e.what());
     }
-    if (tria.n_active_cells() == 0)
+    if (serial.n_active_cells() == 0)
       throw std::runtime_error("gmsh mesh '" + file + "' contains no quadrilateral cells");
+    if (!serial.all_reference_cells_are_hyper_cube())
+      throw std::runtime_error("gmsh mesh '" + file +
+                               "' has cells that are not quadrilaterals (triangles?); the "
+                               "Cosserat model needs a mesh of quadrilaterals only");
+    tria.copy_triangulation(serial);
   }
 
   // Degenerate cells (zero or negative area) make the Jacobian singular: refuse them here
@@ -125,6 +133,11 @@ void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
   lower_left_ = lo;
   if (!(width_ > 0) || !(height_ > 0))
     throw std::runtime_error("degenerate geometry: the mesh has zero width or height");
+  // Small strains: a platen travel past half the height is a mistake, not a load.
+  if (!(std::abs(p_.platen_displacement) <= 0.5 * height_))
+    throw std::invalid_argument(
+        "Boundary conditions/Platen displacement = " + std::to_string(p_.platen_displacement) +
+        " m is more than half the specimen height (" + std::to_string(height_) + " m)");
 
   // Classify every boundary face by the side of the bounding box it lies on.
   const double tol = 1e-8 * std::max(width_, height_);

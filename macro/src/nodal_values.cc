@@ -58,8 +58,8 @@ void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>&
     const auto it = value.find(key(x[0], x[1], component.at(i)));
     if (it == value.end()) {
       std::ostringstream s;
-      s << "no value for DoF " << i << " (component " << component.at(i) << " at (" << x[0]
-        << ", " << x[1] << ") m): the records belong to another mesh or element";
+      s << "no value for DoF " << i << " (component " << component.at(i) << " at (" << x[0] << ", "
+        << x[1] << ") m): the records belong to another mesh or element";
       throw std::runtime_error(s.str());
     }
     converged_solution_(i) = it->second;

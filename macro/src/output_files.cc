@@ -18,6 +18,17 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   std::filesystem::rename(tmp, path);
 }
 
+namespace {
+/// Whether `dir` holds anything but the run's own lock (apps/common/folder_lock.h).
+bool holds_files(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().filename() != ".cosmic-lock")
+      return true;
+  return false;
+}
+} // namespace
+
 void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm) {
   std::string error;
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0) {
@@ -26,7 +37,7 @@ void prepare_output_directory(const std::string& directory, bool overwrite, MPI_
     const fs::path dir(directory);
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       error = "output path '" + directory + "' exists and is not a folder";
-    else if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !overwrite)
+    else if (fs::exists(dir, ec) && holds_files(dir) && !overwrite)
       error = "output folder '" + directory +
               "' exists and is not empty; refusing to overwrite earlier results (set "
               "Output/Overwrite = true, pass --overwrite, or choose another folder)";

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <sstream>
 
 namespace cosmic::micro {
@@ -91,8 +92,25 @@ private:
   double rate_ = 0; ///< smoothed steps per second
 };
 
+namespace {
+/// Removes the files of `folder` whose names match `pattern` (this app's own outputs, and
+/// temporaries of their atomic writes), and nothing else.
+void remove_own_files(const fs::path& folder, const std::regex& pattern) {
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    return;
+  std::vector<fs::path> own;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+      own.push_back(e.path());
+  for (const auto& f : own)
+    fs::remove(f);
+}
+} // namespace
+
 void Runner::prepare_folder() {
-  const char* results[] = {"response.csv", "consolidation.csv", "checkpoint.bin", "grains.pvd"};
+  const char* results[] = {"response.csv", "consolidation.csv", "checkpoint.bin",
+                           "grains.pvd",   "contacts.pvd",      "parameters.prm"};
   if (fs::exists(dir_)) {
     for (const char* r : results)
       if (fs::exists(dir_ / r)) {
@@ -103,12 +121,13 @@ void Runner::prepare_folder() {
               "with --overwrite");
       }
     if (opt_.overwrite) {
-      for (const char* r : results)
-        fs::remove(dir_ / r);
-      fs::remove(dir_ / "contacts.pvd");
-      fs::remove(dir_ / "parameters.prm");
-      fs::remove_all(dir_ / "vtu");
-      fs::remove_all(dir_ / "snapshots");
+      // Only what a run writes: a user's own files, and folders, stay.
+      const std::string tmp = R"((\.tmp-[0-9]+)?)";
+      remove_own_files(dir_, std::regex(R"((?:(response|consolidation)\.csv|checkpoint\.bin|)"
+                                        R"((grains|contacts)\.pvd|parameters\.prm))" +
+                                        tmp));
+      remove_own_files(dir_ / "vtu", std::regex(R"((grains|contacts)_[0-9]+\.vtu)" + tmp));
+      remove_own_files(dir_ / "snapshots", std::regex(R"(snapshot_[0-9]+\.bin)" + tmp));
     }
   }
   fs::create_directories(dir_ / "vtu");

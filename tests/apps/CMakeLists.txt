@@ -14,6 +14,8 @@ bad_prm(negative_stiffness "Contact/Normal stiffness" 1
         "subsection Contact\n set Normal stiffness = -1e8\nend")
 bad_prm(zero_grains "Specimen/Number of grains" 1
         "subsection Specimen\n set Number of grains = 0\nend")
+bad_prm(too_few_grains "Specimen/Number of grains" 1
+        "subsection Specimen\n set Number of grains = 3\nend")
 bad_prm(time_step_above_bound "Numerics/Time step" 1
         "subsection Numerics\n set Time step = 1e-4\nend")
 bad_prm(low_stiffness_ratio "E / p" 1
@@ -51,6 +53,12 @@ add_test(NAME app.dem_biaxial.sigint_checkpoint_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigint_checkpoint.sh $<TARGET_FILE:dem_biaxial>
                  ${work}/sigint.prm ${work}/out_sigint)
 
+# Two runs on one folder: the second is refused while the first lives; a stale lock is not.
+file(WRITE ${work}/lock.prm "subsection Specimen\n set Number of grains = 150\n set Width = 0.0098\nend\nsubsection Loading\n set Final axial strain = 0.03\n set Inertial number = 1e-3\nend\nsubsection Output\n set Directory = ${work}/out_lock\n set Progress interval = 0.2\nend\n")
+add_test(NAME app.dem_biaxial.fault.two_runs_one_folder
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_lock.sh $<TARGET_FILE:dem_biaxial>
+                 ${work}/lock.prm ${work}/out_lock)
+
 # The REV study on the tiny run (three sizes, so that every figure of rev_figures.py is drawn:
 # tests/scripts).
 set_tests_properties(app.dem_biaxial.tiny_run PROPERTIES FIXTURES_SETUP dem_tiny_run)
@@ -60,6 +68,19 @@ add_test(NAME app.rev_study.tiny_run
                  --output ${work}/out_tiny_rev --overwrite)
 set_tests_properties(app.rev_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run
                      FIXTURES_SETUP rev_tiny_run PASS_REGULAR_EXPRESSION "REV_7 mean_members")
+
+# Implausible REV sizes are refused by name: twice the same, one wider than the specimen.
+file(WRITE ${work}/rev_duplicate.prm "subsection REV\n set Sizes = 3, 5, 3\nend\n")
+add_test(NAME app.rev_study.refuses.duplicate_size
+         COMMAND ${expect} "size 3 is given twice" 1 $<TARGET_FILE:rev_study>
+                 ${work}/rev_duplicate.prm --input ${work}/out_tiny --output ${work}/out_rev_dup)
+file(WRITE ${work}/rev_too_large.prm "subsection REV\n set Sizes = 5, 40\nend\n")
+add_test(NAME app.rev_study.refuses.size_beyond_the_specimen
+         COMMAND ${expect} "REV_40 (diameter" 1 $<TARGET_FILE:rev_study>
+                 ${work}/rev_too_large.prm --input ${work}/out_tiny --output ${work}/out_rev_big)
+set_tests_properties(app.rev_study.refuses.duplicate_size
+                     app.rev_study.refuses.size_beyond_the_specimen PROPERTIES
+                     FIXTURES_REQUIRED dem_tiny_run)
 
 # The condensed REV tangent against finite differences on REVs cut from the tiny run.
 add_test(NAME app.rev_tangent_check.tiny_run

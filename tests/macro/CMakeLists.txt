@@ -98,6 +98,11 @@ if(TARGET macro_biaxial)
     COMMAND ${_bi} ${_apps_dir}/malformed_mesh.prm)
   cosmic_macro_app_test(macro_biaxial.refuses.degenerate_geometry failure "degenerate geometry"
     COMMAND ${_bi} ${_apps_dir}/degenerate.prm)
+  cosmic_macro_app_test(macro_biaxial.refuses.triangle_mesh failure "not quadrilaterals"
+    COMMAND ${_bi} ${_apps_dir}/triangle_mesh.prm)
+  cosmic_macro_app_test(macro_biaxial.refuses.implausible_platen_displacement failure
+    "Platen displacement = -1.5.* more than half the specimen height"
+    COMMAND ${_bi} ${_apps_dir}/implausible_platen.prm)
   # Fails at the strain limit part-way: non-zero exit, the converged steps stay on disk.
   cosmic_macro_app_test(macro_biaxial.fails_part_way failure "strain limit exceeded"
     COMMAND ${_bi} ${_apps_dir}/fails_part_way.prm --overwrite

@@ -231,6 +231,38 @@ TEST(BiaxialRun, RefusesToOverwriteResults) {
   EXPECT_EQ(run_biaxial(t, o), RunStatus::stopped);
 }
 
+// --overwrite removes only what a run writes: a user's files beside them, and in vtu/ and
+// snapshots/, stay (before, vtu/ and snapshots/ were removed whole); a folder with only a
+// parameters.prm of another run counts as holding results.
+TEST(BiaxialRun, OverwriteRemovesOnlyTheRunsOwnFiles) {
+  BiaxialParameters p = small(100);
+  BiaxialRunOptions o;
+  std::ostringstream quiet;
+  o.log = &quiet;
+  o.output_directory = fresh_dir("own_files").string();
+  o.max_steps = 10;
+  const fs::path dir = o.output_directory;
+  fs::create_directories(dir / "vtu");
+  fs::create_directories(dir / "snapshots");
+  std::ofstream(dir / "parameters.prm") << "# another run\n";
+  {
+    BiaxialTest t(p);
+    EXPECT_THROW(run_biaxial(t, o), std::runtime_error);
+  }
+  for (const char* mine : {"notes.txt", "vtu/my_mesh.vtu", "snapshots/keep.bin"})
+    std::ofstream(dir / mine) << "mine\n";
+  std::ofstream(dir / "vtu/grains_0007.vtu") << "stale\n";
+  std::ofstream(dir / "snapshots/snapshot_0009.bin") << "stale\n";
+  o.overwrite = true;
+  BiaxialTest t(p);
+  EXPECT_EQ(run_biaxial(t, o), RunStatus::stopped);
+  for (const char* mine : {"notes.txt", "vtu/my_mesh.vtu", "snapshots/keep.bin"})
+    EXPECT_EQ(slurp(dir / mine), "mine\n") << mine;
+  EXPECT_FALSE(fs::exists(dir / "vtu/grains_0007.vtu"));
+  EXPECT_FALSE(fs::exists(dir / "snapshots/snapshot_0009.bin"));
+  EXPECT_NE(slurp(dir / "parameters.prm"), "# another run\n");
+}
+
 TEST(BiaxialRun, BlowUpIsReportedWithStepAndGrain) {
   BiaxialParameters p = small(100);
   p.max_overlap_ratio = 1e-4; // any real contact exceeds it
