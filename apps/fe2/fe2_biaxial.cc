@@ -225,7 +225,10 @@ int run(int argc, char** argv) {
       if (restart)
         resumed = read_fe2_checkpoint(checkpoint, short_prm.str(), problem, rev_model);
       else
-        prepare_output_directory(output.directory, output.overwrite, comm);
+        prepare_output_directory(output.directory, output.overwrite, comm,
+                                 {"(response|newton)\\.csv", "parameters\\.prm", "checkpoint\\.bin",
+                                  "fe2\\.pvd", "fe2_[0-9]+\\.pvtu", "fe2_[0-9]+\\.[0-9]+\\.vtu",
+                                  "comparison\\.(png|md)"});
       if (root) {
         std::ostringstream used;
         prm.print_parameters(used, dealii::ParameterHandler::PRM);

@@ -72,7 +72,9 @@ int run(int argc, char** argv) {
       // file system alone.
       problem.setup();
       const auto lock = cosmic::apps::lock_output_folder(output.directory, "macro_biaxial", comm);
-      prepare_output_directory(output.directory, output.overwrite, comm);
+      prepare_output_directory(output.directory, output.overwrite, comm,
+                               {"stress_strain\\.csv", "parameters\\.prm", "biaxial\\.pvd",
+                                "biaxial_[0-9]+\\.pvtu", "biaxial_[0-9]+\\.[0-9]+\\.vtu"});
       const std::filesystem::path dir(output.directory);
       if (root) {
         std::ostringstream used;

@@ -64,7 +64,7 @@ int run(int argc, char** argv) {
   prm.leave_subsection();
 
   const auto lock = cosmic::apps::lock_output_folder(output.directory, "macro_convergence", comm);
-  prepare_output_directory(output.directory, output.overwrite, comm);
+  prepare_output_directory(output.directory, output.overwrite, comm, {"convergence\\.txt"});
   const auto levels = run_convergence_study(comm, s, false);
   dealii::ConvergenceTable table;
   fill_convergence_table(levels, table);

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -105,12 +106,33 @@ std::vector<fs::path> list_snapshots(const fs::path& dir) {
   return out;
 }
 
+/// Removes the files of `folder` whose names match `own` (and temporaries of their atomic
+/// writes), nothing else.
+void remove_own_files(const fs::path& folder, const std::string& own) {
+  const std::regex pattern(own + R"((\.tmp-[0-9]+)?)");
+  std::error_code ec;
+  std::vector<fs::path> old;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+      old.push_back(e.path());
+  for (const auto& f : old)
+    fs::remove(f);
+}
+
 void prepare_output(const RevStudyOptions& o) {
   const fs::path out(o.output_directory);
   if (fs::exists(out) && !fs::is_empty(out) && !o.overwrite)
     throw std::runtime_error("output folder '" + out.string() +
                              "' already holds files; choose another or allow overwriting "
                              "(--overwrite / Output/Overwrite = true)");
+  // --overwrite: the study's own files go first (those of other REV sizes too), so that no
+  // result of an earlier study stays beside the new ones; a user's other files stay.
+  if (fs::exists(out)) {
+    remove_own_files(out, R"(rev_[0-9]+\.(csv|pvd)|basis_particles\.csv|macro_link\.csv|)"
+                          R"(band_(measure|particles)\.csv|summary\.txt|fig[0-9]+[a-z]*_.*\.png)");
+    if (fs::exists(out / "vtu"))
+      remove_own_files(out / "vtu", R"(rev_[0-9]+_[0-9]+\.vtu)");
+  }
   fs::create_directories(out / "vtu");
 }
 

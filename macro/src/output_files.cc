@@ -2,6 +2,7 @@
 
 #include <deal.II/base/mpi.h>
 #include <fstream>
+#include <regex>
 #include <stdexcept>
 
 namespace cosmic::macro {
@@ -29,7 +30,8 @@ bool holds_files(const std::filesystem::path& dir) {
 }
 } // namespace
 
-void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm) {
+void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm,
+                              const std::vector<std::string>& own) {
   std::string error;
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0) {
     namespace fs = std::filesystem;
@@ -43,6 +45,22 @@ void prepare_output_directory(const std::string& directory, bool overwrite, MPI_
               "Output/Overwrite = true, pass --overwrite, or choose another folder)";
     else if (!fs::create_directories(dir, ec) && ec)
       error = "cannot create output folder '" + directory + "': " + ec.message();
+    else if (overwrite && !own.empty()) {
+      std::vector<std::regex> patterns;
+      for (const auto& o : own)
+        patterns.emplace_back(o + R"((\.tmp(-[0-9]+)?)?)"); // and temporaries of atomic writes
+      std::vector<fs::path> old;
+      for (const auto& e : fs::directory_iterator(dir, ec))
+        if (e.is_regular_file())
+          for (const auto& r : patterns)
+            if (std::regex_match(e.path().filename().string(), r)) {
+              old.push_back(e.path());
+              break;
+            }
+      for (const auto& f : old)
+        if (!fs::remove(f, ec) && ec)
+          error = "cannot remove the earlier result '" + f.string() + "': " + ec.message();
+    }
   }
   error = dealii::Utilities::MPI::broadcast(comm, error, 0);
   if (!error.empty())

@@ -82,6 +82,15 @@ set_tests_properties(app.rev_study.refuses.duplicate_size
                      app.rev_study.refuses.size_beyond_the_specimen PROPERTIES
                      FIXTURES_REQUIRED dem_tiny_run)
 
+# rev_study --overwrite with fewer sizes leaves no table of the earlier sizes.
+file(WRITE ${work}/rev_35.prm "subsection REV\n set Sizes = 3, 5\n set Number of basis particles = 4\nend\nsubsection Output\n set ParaView = false\nend\n")
+file(WRITE ${work}/rev_3.prm "subsection REV\n set Sizes = 3\n set Number of basis particles = 4\nend\nsubsection Output\n set ParaView = false\nend\n")
+add_test(NAME app.rev_study.fault.overwrite_with_fewer_sizes
+         COMMAND bash -c "rm -rf $1 && $0 ${work}/rev_35.prm --input ${work}/out_tiny --output $1 > /dev/null && test -f $1/rev_5.csv && $0 ${work}/rev_3.prm --input ${work}/out_tiny --output $1 --overwrite > /dev/null && test -f $1/rev_3.csv && ! test -e $1/rev_5.csv"
+                 $<TARGET_FILE:rev_study> ${work}/out_rev_fewer)
+set_tests_properties(app.rev_study.fault.overwrite_with_fewer_sizes PROPERTIES
+                     FIXTURES_REQUIRED dem_tiny_run)
+
 # The condensed REV tangent against finite differences on REVs cut from the tiny run.
 add_test(NAME app.rev_tangent_check.tiny_run
          COMMAND $<TARGET_FILE:rev_tangent_check> --input ${work}/out_tiny --snapshot 3 --size 3

@@ -107,6 +107,11 @@ if(TARGET macro_biaxial)
   cosmic_macro_app_test(macro_biaxial.fails_part_way failure "strain limit exceeded"
     COMMAND ${_bi} ${_apps_dir}/fails_part_way.prm --overwrite
     FILE fails_part_way/stress_strain.csv FILE_REGEX "\n2,")
+  add_test(NAME app.macro_biaxial.fault.overwrite_with_a_shorter_run
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/overwrite_shorter.sh ${_bi}
+                   ${_apps_dir}/biaxial_small.prm ${_work})
+  set_tests_properties(app.macro_biaxial.fault.overwrite_with_a_shorter_run PROPERTIES
+                       ENVIRONMENT "${_macro_env}" TIMEOUT 120)
   # A fault on one rank of two (rank 0 cannot write its table: a folder is in the way) stops
   # the whole job with a non-zero exit and names the rank; before, rank 1 waited forever.
   file(WRITE ${_work}/fault_rank0.prm

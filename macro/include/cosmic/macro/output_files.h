@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <mpi.h>
 #include <string>
+#include <vector>
 
 namespace cosmic::macro {
 
@@ -16,6 +17,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 
 /// Creates @p directory (collective; rank 0 touches the file system). Throws on every rank
 /// if it exists and is not empty while @p overwrite is false, or if it cannot be created.
-void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm);
+/// With @p overwrite, first removes the files of the folder whose names match one of @p own
+/// (ECMAScript regular expressions: the app's own outputs), so that a failed or shorter run
+/// leaves no old results beside its new ones; everything else in the folder stays.
+void prepare_output_directory(const std::string& directory, bool overwrite, MPI_Comm comm,
+                              const std::vector<std::string>& own = {});
 
 } // namespace cosmic::macro
