@@ -9,6 +9,7 @@
 #include "biaxial_parameters.h"
 #include "cli.h"
 #include "folder_lock.h"
+#include "options.h"
 
 #include <csignal>
 #include <iostream>
@@ -23,13 +24,6 @@ extern "C" void on_signal(int sig) {
   stop_signal = sig;
 }
 
-int usage(const char* argv0) {
-  std::cerr << "usage: " << argv0
-            << " [file.prm] [--restart] [--overwrite] [--threads N] [--max-steps N]\n"
-            << "       " << argv0 << " --print-parameters\n";
-  return 1;
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -37,31 +31,17 @@ int main(int argc, char** argv) {
   try {
     std::string file;
     bool restart = false, overwrite = false, print = false;
-    int threads = 0;
-    long max_steps = -1;
-    for (int a = 1; a < argc; ++a) {
-      const std::string arg = argv[a];
-      if (arg == "--restart")
-        restart = true;
-      else if (arg == "--overwrite")
-        overwrite = true;
-      else if (arg == "--print-parameters")
-        print = true;
-      else if ((arg == "--threads" || arg == "--max-steps") && a + 1 < argc) {
-        const auto n = apps::integer_option(arg, argv[++a], arg == "--threads" ? 1 : 0);
-        if (!n)
-          return 1;
-        if (arg == "--threads")
-          threads = static_cast<int>(*n);
-        else
-          max_steps = *n;
-      } else if (!arg.empty() && arg[0] == '-')
-        return usage(argv[0]);
-      else if (file.empty())
-        file = arg;
-      else
-        return usage(argv[0]);
-    }
+    long threads = 0, max_steps = -1;
+    apps::Options options("dem_biaxial");
+    options.positional("file.prm", &file, "parameter file (default: the built-in defaults)")
+        .flag("--restart", &restart, "continue from <Output/Directory>/checkpoint.bin")
+        .flag("--overwrite", &overwrite, "replace the results in the output folder")
+        .integer("--threads", &threads, 1, "OpenMP threads (overrides Numerics/Threads)")
+        .integer("--max-steps", &max_steps, 0,
+                 "stop with a checkpoint after N steps of this run (exit status 2)")
+        .flag("--print-parameters", &print, "print the documented parameters and exit");
+    if (!options.parse(argc, argv))
+      return 0;
 
     dealii::ParameterHandler prm;
     apps::declare_biaxial_parameters(prm);

@@ -19,6 +19,7 @@
 // from its response.csv.
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
+#include "options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -188,33 +189,25 @@ int main(int argc, char** argv) {
   std::string input = "output/dem_biaxial", output, sizes_arg = "5,9,19";
   long count = 12, increments = 100, threads = 2;
   double final_strain = 0.05;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    const bool has_value = a + 1 < argc;
-    if ((arg == "--input" || arg == "--output" || arg == "--sizes") && has_value) {
-      (arg == "--input" ? input : arg == "--output" ? output : sizes_arg) = argv[++a];
-      continue;
-    }
-    if ((arg == "--count" || arg == "--increments" || arg == "--threads") && has_value) {
-      const auto v = apps::integer_option(arg, argv[++a], 1);
-      if (!v)
-        return 1;
-      (arg == "--count" ? count : arg == "--increments" ? increments : threads) = *v;
-      continue;
-    }
-    if (arg == "--final" && has_value) {
-      const std::string v = argv[++a];
-      const auto x = apps::parse_number(v);
-      final_strain = x.value_or(0.0);
-      if (!x || !(final_strain > 0 && final_strain < 0.5)) {
-        std::cerr << "error: --final needs a strain in (0, 0.5), got '" << v << "'\n";
-        return 1;
-      }
-      continue;
-    }
-    std::cerr << "usage: " << argv[0]
-              << " [--input DIR] [--sizes 5,9,19] [--count K] [--final E] [--increments N]"
-                 " [--output FILE] [--threads T]\n";
+  std::string final_text = "0.05";
+  apps::Options options("rev_constraint_study");
+  options.text("--input", &input, "the dem_biaxial output folder", "DIR")
+      .text("--sizes", &sizes_arg, "REV sizes, comma-separated", "5,9,19")
+      .integer("--count", &count, 1, "REVs per size")
+      .text("--final", &final_text, "final |eps22| of the path, in (0, 0.5)", "E")
+      .integer("--increments", &increments, 1, "increments of the path")
+      .text("--output", &output, "the table (default: rev_constraints.csv beside the input)",
+            "FILE")
+      .integer("--threads", &threads, 1, "OpenMP threads");
+  try {
+    if (!options.parse(argc, argv))
+      return 0;
+    const auto x = apps::parse_number(final_text);
+    final_strain = x.value_or(0.0);
+    if (!x || !(final_strain > 0 && final_strain < 0.5))
+      throw apps::UsageError("--final needs a strain in (0, 0.5), got '" + final_text + "'");
+  } catch (const apps::UsageError& e) {
+    std::cerr << "error: " << e.what() << '\n';
     return 1;
   }
   if (output.empty())

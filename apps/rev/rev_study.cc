@@ -7,6 +7,7 @@
 // Exit status: 0 done, 1 bad input or error (the message names the entry or the file).
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
+#include "options.h"
 
 #include <cosmic/coupling/rev_study.h>
 #include <deal.II/base/parameter_handler.h>
@@ -105,13 +106,6 @@ void parse(ParameterHandler& prm, cosmic::coupling::RevStudyOptions& o) {
   prm.leave_subsection();
 }
 
-int usage(const char* argv0) {
-  std::cerr << "usage: " << argv0
-            << " [file.prm] [--input DIR] [--output DIR] [--overwrite] [--threads N]\n"
-            << "       " << argv0 << " --print-parameters\n";
-  return 1;
-}
-
 } // namespace
 
 int main(int argc, char** argv) {
@@ -119,27 +113,16 @@ int main(int argc, char** argv) {
   try {
     std::string file, input, output;
     bool overwrite = false, print = false;
-    int threads = 0;
-    for (int a = 1; a < argc; ++a) {
-      const std::string arg = argv[a];
-      if (arg == "--overwrite")
-        overwrite = true;
-      else if (arg == "--print-parameters")
-        print = true;
-      else if ((arg == "--input" || arg == "--output") && a + 1 < argc)
-        (arg == "--input" ? input : output) = argv[++a];
-      else if (arg == "--threads" && a + 1 < argc) {
-        const auto n = apps::integer_option(arg, argv[++a], 1);
-        if (!n)
-          return 1;
-        threads = static_cast<int>(*n);
-      } else if (!arg.empty() && arg[0] == '-')
-        return usage(argv[0]);
-      else if (file.empty())
-        file = arg;
-      else
-        return usage(argv[0]);
-    }
+    long threads = 0;
+    apps::Options options("rev_study");
+    options.positional("file.prm", &file, "parameter file (default: the built-in defaults)")
+        .text("--input", &input, "the dem_biaxial output folder to study", "DIR")
+        .text("--output", &output, "the output folder", "DIR")
+        .flag("--overwrite", &overwrite, "write into a folder that holds files")
+        .integer("--threads", &threads, 1, "OpenMP threads")
+        .flag("--print-parameters", &print, "print the documented parameters and exit");
+    if (!options.parse(argc, argv))
+      return 0;
     ParameterHandler prm;
     declare(prm);
     if (print) {
@@ -157,7 +140,7 @@ int main(int argc, char** argv) {
     if (overwrite)
       o.overwrite = true;
     if (threads > 0)
-      o.threads = threads;
+      o.threads = static_cast<int>(threads);
     coupling::run_rev_study(o);
     return 0;
   } catch (const std::exception& e) {

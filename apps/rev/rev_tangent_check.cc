@@ -15,6 +15,7 @@
 // error exceeds 1 % or the input is bad.
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
+#include "options.h"
 
 #include <algorithm>
 #include <cosmic/coupling/basis_particles.h>
@@ -83,23 +84,16 @@ Check check_rev(const micro::Sample& source, int basis, double radius, double d)
 int main(int argc, char** argv) {
   std::string input = "output/dem_biaxial";
   long snapshot = 12, size = 5, count = 6;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    const bool has_value = a + 1 < argc;
-    std::optional<long> v;
-    if (arg == "--input" && has_value) {
-      input = argv[++a];
-      continue;
-    }
-    if ((arg == "--snapshot" || arg == "--size" || arg == "--count") && has_value) {
-      v = apps::integer_option(arg, argv[++a], arg == "--snapshot" ? 1 : arg == "--size" ? 3 : 0);
-      if (!v)
-        return 1;
-      (arg == "--snapshot" ? snapshot : arg == "--size" ? size : count) = *v;
-      continue;
-    }
-    std::cerr << "usage: " << argv[0]
-              << " [--input DIR] [--snapshot N >= 1] [--size n >= 3] [--count K >= 0]\n";
+  apps::Options options("rev_tangent_check");
+  options.text("--input", &input, "the dem_biaxial output folder", "DIR")
+      .integer("--snapshot", &snapshot, 1, "the sheared snapshot to check")
+      .integer("--size", &size, 3, "REV size n")
+      .integer("--count", &count, 0, "REVs spread over the specimen besides the band ones");
+  try {
+    if (!options.parse(argc, argv))
+      return 0;
+  } catch (const apps::UsageError& e) {
+    std::cerr << "error: " << e.what();
     return 1;
   }
   try {
