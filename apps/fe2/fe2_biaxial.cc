@@ -191,7 +191,7 @@ int run(int argc, char** argv) {
         << hms(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_source).count())
         << "), box " << box_w << " m x " << box_h << " m\n";
 
-  BiaxialParameters specimen;
+  BiaxialSpecimen specimen;
   specimen.width = box_w;
   specimen.height = box_h;
   specimen.cells_x = mesh.cells_x;
@@ -210,6 +210,7 @@ int run(int argc, char** argv) {
                           micro::Vec2(source.box[0], source.box[2]));
 
   std::string error;
+  bool collective = false; // the error was met by every rank at once
   {
     BiaxialScenario scenario(specimen);
     CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
@@ -316,10 +317,15 @@ int run(int argc, char** argv) {
       problem.pcout() << "Results in " << output.directory << "\n";
     } catch (const Stopped& stop) {
       return stop.status;
+    } catch (const LoadPathFailure& e) {
+      error = e.what();
+      collective = true;
     } catch (const std::exception& e) {
       error = e.what();
     }
   }
+  if (!error.empty() && collective)
+    throw apps::CollectiveError(error);
   if (!error.empty())
     throw std::runtime_error(error);
   return 0;

@@ -50,6 +50,12 @@ inline std::string relative_to(const std::string& prm_file, const std::string& p
   return (std::filesystem::path(prm_file).parent_path() / path).lexically_normal().string();
 }
 
+/// An error that every rank meets at once (after a collective agreement, e.g. a load path
+/// that cannot go on): reported once, by rank 0, and every rank exits 1.
+struct CollectiveError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 /// Rank 0 takes the lock of the output folder (folder_lock.h) for the life of the returned
 /// object; a refusal is thrown on every rank.
 inline std::unique_ptr<FolderLock> lock_output_folder(const std::string& folder,
@@ -86,6 +92,10 @@ int mpi_main(const char* app, int argc, char** argv, Run run) {
       std::cerr << app << ": error: " << e.what() << std::endl;
     return 1;
   } catch (const UsageError& e) {
+    if (rank == 0)
+      std::cerr << app << ": error: " << e.what() << std::endl;
+    return 1;
+  } catch (const CollectiveError& e) {
     if (rank == 0)
       std::cerr << app << ": error: " << e.what() << std::endl;
     return 1;

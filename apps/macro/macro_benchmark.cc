@@ -31,7 +31,7 @@ int run(int argc, char** argv) {
   if (argc > 5)
     solver.amg_aggressive_levels = std::stoul(argv[5]);
 
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.width = bp.height = 1.0;
   bp.cells_x = bp.cells_y = n;
   bp.confining_pressure = 0.05;

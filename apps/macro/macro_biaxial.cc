@@ -21,7 +21,7 @@ using namespace cosmic::macro;
 
 namespace {
 void declare(dealii::ParameterHandler& prm) {
-  BiaxialParameters::declare_parameters(prm);
+  BiaxialSpecimen::declare_parameters(prm);
   FiniteElementParameters::declare_parameters(prm);
   NewtonParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
@@ -43,7 +43,7 @@ int run(int argc, char** argv) {
   }
   cosmic::apps::read_parameter_file(prm, cl.parameter_file);
 
-  BiaxialParameters specimen;
+  BiaxialSpecimen specimen;
   FiniteElementParameters fe;
   NewtonParameters newton;
   LinearSolverParameters solver;
@@ -63,6 +63,7 @@ int run(int argc, char** argv) {
   // (TimerOutput's in particular) do not run during stack unwinding and the error message
   // stays the last thing printed.
   std::string error;
+  bool collective = false; // the error was met by every rank at once
   {
     BiaxialScenario scenario(specimen);
     CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
@@ -106,10 +107,15 @@ int run(int argc, char** argv) {
       });
       problem.print_timing_summary();
       problem.pcout() << "Results in " << output.directory << "\n";
+    } catch (const LoadPathFailure& e) {
+      error = e.what();
+      collective = true;
     } catch (const std::exception& e) {
       error = e.what();
     }
   }
+  if (!error.empty() && collective)
+    throw cosmic::apps::CollectiveError(error);
   if (!error.empty())
     throw std::runtime_error(error);
   return 0;

@@ -18,7 +18,7 @@ namespace cosmic::macro {
 
 using namespace dealii;
 
-void BiaxialParameters::declare_parameters(ParameterHandler& prm) {
+void BiaxialSpecimen::declare_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Geometry");
   prm.declare_entry("Mesh source", "rectangle", Patterns::Selection("rectangle|gmsh"),
                     "rectangle: a structured mesh of Width x Height with Cells in x/y; gmsh: "
@@ -55,7 +55,7 @@ void BiaxialParameters::declare_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void BiaxialParameters::parse_parameters(ParameterHandler& prm) {
+void BiaxialSpecimen::parse_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Geometry");
   mesh_source = prm.get("Mesh source");
   mesh_file = prm.get("Mesh file");

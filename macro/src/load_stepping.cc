@@ -34,7 +34,7 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
         std::ostringstream s;
         s << "load step " << step << " (load factor " << t_try << ") failed after " << cutbacks
           << " cutbacks (increment " << t_try - t << ", nominal " << nominal << "): " << r.failure;
-        throw std::runtime_error(s.str());
+        throw LoadPathFailure(s.str());
       }
       ++cutbacks;
       dt *= 0.5;
@@ -61,7 +61,7 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     // At t = 0 there is nothing to cut back: a failure is reported at once.
     const NewtonResult r = problem.solve_step(0.0);
     if (!r.converged)
-      throw std::runtime_error("initial state (load factor 0) failed: " + r.failure);
+      throw LoadPathFailure("initial state (load factor 0) failed: " + r.failure);
     report(0.0, r, cutbacks, dt);
   }
   while (t < 1.0 - 1e-12) {

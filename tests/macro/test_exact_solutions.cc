@@ -121,7 +121,7 @@ TEST(MacroExact, PureBendingToRoundOff) {
 namespace {
 /// Runs the biaxial specimen with the linear law in @p steps steps; returns T22 from the top
 /// and bottom platen reactions at the end.
-std::pair<double, double> biaxial_T22(const BiaxialParameters& bp,
+std::pair<double, double> biaxial_T22(const BiaxialSpecimen& bp,
                                       const CosseratElasticConstants& law, unsigned int steps,
                                       unsigned int* max_iterations = nullptr) {
   BiaxialScenario scenario(bp);
@@ -144,7 +144,7 @@ TEST(MacroExact, BiaxialSmoothPlatensUniaxialStrainModulus) {
   // Smooth platens, no confinement: a homogeneous plane-strain uniaxial-stress state,
   // T22 = E' eps22 with E' = 4 mu (lambda + mu) / (lambda + 2 mu); compression negative.
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.width = 1.0;
   bp.height = 2.0;
   bp.cells_x = 2;
@@ -165,7 +165,7 @@ TEST(MacroExact, BiaxialConfiningPressureOnly) {
   // Platens held (zero displacement), smooth, lateral pressure p: uniaxial strain in x,
   // T11 = -p, T22 = -p lambda / (lambda + 2 mu).
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.cells_x = 3;
   bp.cells_y = 3;
   bp.rough_platens = false;
@@ -182,7 +182,7 @@ TEST(MacroExact, BiaxialRigidSideWallsEqualTheMembraneForAHomogeneousState) {
   // walls (u1 = 0 on the left, one u1 on the right) change nothing. The left wall's support
   // then adds nothing to the pressure (its reaction vanishes) and the right face stays flat.
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.cells_x = 3;
   bp.cells_y = 5;
   bp.rough_platens = false;
@@ -204,7 +204,7 @@ TEST(MacroExact, BiaxialRigidSideWallsEqualTheMembraneForAHomogeneousState) {
   EXPECT_LT(std::abs(problem.boundary_reaction(BiaxialScenario::left, 0)), 1e-9 * pH);
   (void)membrane_bottom;
   // Refused with rough platens, which would hold the wall.
-  BiaxialParameters rough = bp;
+  BiaxialSpecimen rough = bp;
   rough.rough_platens = true;
   BiaxialScenario bad(rough);
   LinearCosserat m2(law);
@@ -216,7 +216,7 @@ TEST(MacroExact, BiaxialRoughPlatensAreStifferAndBalanced) {
   // Rough platens restrain the lateral expansion: the specimen is stiffer than with smooth
   // ones but softer than in uniaxial strain (lambda + 2 mu); top and bottom reactions balance.
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.cells_x = 4;
   bp.cells_y = 8;
   bp.rough_platens = true;

@@ -24,7 +24,7 @@ struct Solution {
 };
 
 Solution solve(MPI_Comm comm, const std::string& solver_type) {
-  BiaxialParameters bp;
+  BiaxialSpecimen bp;
   bp.cells_x = 4;
   bp.cells_y = 8;
   bp.global_refinements = 1;

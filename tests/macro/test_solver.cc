@@ -85,8 +85,8 @@ private:
   std::vector<Tensor<2, 2>> committed_, trial_;
 };
 
-BiaxialParameters smooth_specimen() {
-  BiaxialParameters bp;
+BiaxialSpecimen smooth_specimen() {
+  BiaxialSpecimen bp;
   bp.width = 1.0;
   bp.height = 2.0;
   bp.cells_x = 2;

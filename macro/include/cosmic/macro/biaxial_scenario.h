@@ -26,7 +26,9 @@
 
 namespace cosmic::macro {
 
-struct BiaxialParameters {
+/// The macro specimen: geometry, mesh and boundary conditions (`subsection Geometry` and
+/// `Boundary conditions`). The DEM specimen's parameters are micro::BiaxialParameters.
+struct BiaxialSpecimen {
   std::string mesh_source = "rectangle"; ///< rectangle | gmsh
   std::string mesh_file;
   double width = 1.0, height = 2.0; ///< [m]
@@ -47,7 +49,7 @@ class BiaxialScenario : public Scenario {
 public:
   enum Boundary : dealii::types::boundary_id { left = 0, right = 1, bottom = 2, top = 3 };
 
-  explicit BiaxialScenario(const BiaxialParameters& p) : p_(p) {}
+  explicit BiaxialScenario(const BiaxialSpecimen& p) : p_(p) {}
 
   void create_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
@@ -62,10 +64,10 @@ public:
   /// Specimen size, known after create_mesh (from the mesh's bounding box).
   double width() const { return width_; }
   double height() const { return height_; }
-  const BiaxialParameters& parameters() const { return p_; }
+  const BiaxialSpecimen& parameters() const { return p_; }
 
 private:
-  BiaxialParameters p_;
+  BiaxialSpecimen p_;
   mutable double width_ = 0, height_ = 0;
   mutable dealii::Point<2> lower_left_;
   /// Rigid side walls: the u1 DoF of the right face that the others are tied to.

@@ -17,6 +17,7 @@
 #include "cosmic/macro/parameters.h"
 
 #include <functional>
+#include <stdexcept>
 
 namespace cosmic::macro {
 
@@ -25,6 +26,12 @@ struct LoadPathState {
   unsigned int step = 0;  ///< the last accepted step (0: the initial state)
   double load_factor = 0; ///< its load factor
   double increment = 0;   ///< the next step's increment (after growth); 0: the nominal one
+};
+
+/// A load path that cannot go on (a step failed after its cutbacks, or the initial state).
+/// Thrown on every rank at once: the Newton results it follows are agreed by all ranks.
+struct LoadPathFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 struct LoadStepInfo {
@@ -42,7 +49,7 @@ using StepCallback = std::function<void(const LoadStepInfo&)>;
 /// @param resume               continue a path from this state (the problem holds its
 ///                             converged solution and history); the initial state is then
 ///                             not solved again.
-/// @throws std::runtime_error  if a step still fails after the allowed cutbacks.
+/// @throws LoadPathFailure     if a step still fails after the allowed cutbacks.
 void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& params,
                    bool solve_initial_state, const StepCallback& on_converged_step,
                    const LoadPathState* resume = nullptr);
