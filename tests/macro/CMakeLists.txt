@@ -12,28 +12,29 @@ target_link_libraries(test_macro_fe PRIVATE cosmic::macro GTest::gtest)
 add_executable(test_macro_parallel test_parallel.cc mpi_main.cc)
 target_link_libraries(test_macro_parallel PRIVATE cosmic::macro GTest::gtest)
 
-function(cosmic_macro_gtest exe suite)
-  foreach(case IN LISTS ARGN)
-    add_test(NAME macro.${suite}.${case} COMMAND ${exe} --gtest_filter=${suite}.${case})
-    set_tests_properties(macro.${suite}.${case} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
-    set_property(GLOBAL APPEND PROPERTY cosmic_registered_${exe} "${suite}.${case}")
+# One ctest entry per TEST(Suite, Case) of the executable's sources, found by scanning them
+# at configure time (a source edit re-runs the configuration): a new TEST() runs with no other
+# edit. gtest_discover_tests would run the MPI executables at build time instead.
+function(cosmic_macro_gtests exe)
+  foreach(src IN LISTS ARGN)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
+    file(STRINGS ${src} lines REGEX "^TEST\\(")
+    foreach(line IN LISTS lines)
+      if(line MATCHES "^TEST\\(([A-Za-z0-9_]+), *([A-Za-z0-9_]+)\\)")
+        set(name ${CMAKE_MATCH_1}.${CMAKE_MATCH_2})
+        add_test(NAME macro.${name} COMMAND ${exe} --gtest_filter=${name})
+        set_tests_properties(macro.${name} PROPERTIES ENVIRONMENT "${_macro_env}" TIMEOUT 120)
+        set_property(GLOBAL APPEND PROPERTY cosmic_registered_${exe} "${name}")
+      endif()
+    endforeach()
   endforeach()
 endfunction()
 
-cosmic_macro_gtest(test_macro_constitutive MacroConstitutive
-  RegistryKnowsModels LinearLawMatchesHandComputation InternalLengthGivesBendingModulus
-  InvalidConstantsAreRejected FiniteDifferenceTangentCheckPasses
-  FiniteDifferenceTangentCheckCatchesWrongTangent StrainLimitRaisesConstitutiveFailure)
-cosmic_macro_gtest(test_macro_fe MacroExact
-  ShearLayerStressFormula ShearLayerFiniteElementSolution PureBendingToRoundOff
-  BiaxialSmoothPlatensUniaxialStrainModulus BiaxialConfiningPressureOnly
-  BiaxialRoughPlatensAreStifferAndBalanced BiaxialRigidSideWallsEqualTheMembraneForAHomogeneousState)
-cosmic_macro_gtest(test_macro_fe MacroSolver
-  ManufacturedRatesQ2Q1Decoupled ManufacturedRatesQ2Q1Coupled ManufacturedRatesQ2Q2Coupled
-  CutbackRecoversAndHistorySurvivesRejectedSteps
-  RunStopsWhenCutbacksAreExhausted StalledStepIsAcceptedOnlyBelowTheStallResidual)
+cosmic_macro_gtests(test_macro_constitutive test_constitutive.cc)
+cosmic_macro_gtests(test_macro_fe test_exact_solutions.cc test_solver.cc)
 
-# Every gtest case of the two executables above is registered: a check that fails otherwise.
+# The scan and the executables agree: a check that fails if a case is missed (a TEST written
+# over two lines, a TEST_F) or stale.
 foreach(exe test_macro_constitutive test_macro_fe)
   get_property(_registered GLOBAL PROPERTY cosmic_registered_${exe})
   string(REPLACE ";" "," _registered "${_registered}")
