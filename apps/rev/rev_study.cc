@@ -7,6 +7,7 @@
 // Exit status: 0 done, 1 bad input or error (the message names the entry or the file).
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
+#include "folder_lock.h"
 #include "options.h"
 
 #include <cosmic/coupling/rev_study.h>
@@ -141,6 +142,7 @@ int main(int argc, char** argv) {
       o.overwrite = true;
     if (threads > 0)
       o.threads = static_cast<int>(threads);
+    const apps::FolderLock lock(o.output_directory, "rev_study");
     coupling::run_rev_study(o);
     return 0;
   } catch (const std::exception& e) {

@@ -121,7 +121,11 @@ void remove_own_files(const fs::path& folder, const std::string& own) {
 
 void prepare_output(const RevStudyOptions& o) {
   const fs::path out(o.output_directory);
-  if (fs::exists(out) && !fs::is_empty(out) && !o.overwrite)
+  bool holds = false; // anything but the run's lock (apps/common/folder_lock.h)
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out, ec))
+    holds = holds || e.path().filename() != ".cosmic-lock";
+  if (holds && !o.overwrite)
     throw std::runtime_error("output folder '" + out.string() +
                              "' already holds files; choose another or allow overwriting "
                              "(--overwrite / Output/Overwrite = true)");

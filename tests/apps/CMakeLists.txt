@@ -53,9 +53,10 @@ add_test(NAME app.dem_biaxial.sigint_checkpoint_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigint_checkpoint.sh $<TARGET_FILE:dem_biaxial>
                  ${work}/sigint.prm ${work}/out_sigint)
 
-# Two runs on one folder: the second is refused while the first lives; a stale lock is not.
-file(WRITE ${work}/lock.prm "subsection Specimen\n set Number of grains = 150\n set Width = 0.0098\nend\nsubsection Loading\n set Final axial strain = 0.03\n set Inertial number = 1e-3\nend\nsubsection Output\n set Directory = ${work}/out_lock\n set Progress interval = 0.2\nend\n")
-add_test(NAME app.dem_biaxial.fault.two_runs_one_folder
+# Two runs on one folder: the second is refused while the first lives; after kill -9 the
+# stale lock is taken over and --restart continues.
+file(WRITE ${work}/lock.prm "subsection Specimen\n set Number of grains = 150\n set Width = 0.0098\nend\nsubsection Loading\n set Final axial strain = 0.03\n set Inertial number = 1e-3\nend\nsubsection Output\n set Directory = ${work}/out_lock\n set Progress interval = 0.2\n set Checkpoint interval = 500\nend\n")
+add_test(NAME app.dem_biaxial.fault.two_runs_one_folder_and_kill9_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_lock.sh $<TARGET_FILE:dem_biaxial>
                  ${work}/lock.prm ${work}/out_lock)
 
