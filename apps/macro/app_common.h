@@ -85,20 +85,19 @@ int mpi_main(const char* app, int argc, char** argv, Run run) {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
   const unsigned int size = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const auto everyones = [&](const std::exception& e) { // met alike by every rank
+    if (rank == 0)
+      std::cerr << app << ": error: " << e.what() << std::endl;
+    return 1;
+  };
   try {
     return run(argc, argv);
   } catch (const InputError& e) {
-    if (rank == 0)
-      std::cerr << app << ": error: " << e.what() << std::endl;
-    return 1;
+    return everyones(e);
   } catch (const UsageError& e) {
-    if (rank == 0)
-      std::cerr << app << ": error: " << e.what() << std::endl;
-    return 1;
+    return everyones(e);
   } catch (const CollectiveError& e) {
-    if (rank == 0)
-      std::cerr << app << ": error: " << e.what() << std::endl;
-    return 1;
+    return everyones(e);
   } catch (const std::exception& e) {
     std::cerr << app << ": error" << (size > 1 ? " on rank " + std::to_string(rank) : "") << ": "
               << e.what() << std::endl;

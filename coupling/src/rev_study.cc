@@ -12,7 +12,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -106,19 +105,6 @@ std::vector<fs::path> list_snapshots(const fs::path& dir) {
   return out;
 }
 
-/// Removes the files of `folder` whose names match `own` (and temporaries of their atomic
-/// writes), nothing else.
-void remove_own_files(const fs::path& folder, const std::string& own) {
-  const std::regex pattern(own + R"((\.tmp-[0-9]+)?)");
-  std::error_code ec;
-  std::vector<fs::path> old;
-  for (const auto& e : fs::directory_iterator(folder, ec))
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
-      old.push_back(e.path());
-  for (const auto& f : old)
-    fs::remove(f);
-}
-
 void prepare_output(const RevStudyOptions& o) {
   const fs::path out(o.output_directory);
   bool holds = false; // anything but the run's lock (apps/common/folder_lock.h)
@@ -132,10 +118,10 @@ void prepare_output(const RevStudyOptions& o) {
   // --overwrite: the study's own files go first (those of other REV sizes too), so that no
   // result of an earlier study stays beside the new ones; a user's other files stay.
   if (fs::exists(out)) {
-    remove_own_files(out, R"(rev_[0-9]+\.(csv|pvd)|basis_particles\.csv|macro_link\.csv|)"
-                          R"(band_(measure|particles)\.csv|summary\.txt|fig[0-9]+[a-z]*_.*\.png)");
-    if (fs::exists(out / "vtu"))
-      remove_own_files(out / "vtu", R"(rev_[0-9]+_[0-9]+\.vtu)");
+    micro::remove_matching_files(
+        out.string(), R"(rev_[0-9]+\.(csv|pvd)|basis_particles\.csv|macro_link\.csv|)"
+                      R"(band_(measure|particles)\.csv|summary\.txt|fig[0-9]+[a-z]*_.*\.png)");
+    micro::remove_matching_files((out / "vtu").string(), R"(rev_[0-9]+_[0-9]+\.vtu)");
   }
   fs::create_directories(out / "vtu");
 }

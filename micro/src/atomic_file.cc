@@ -2,6 +2,8 @@
 #include <cosmic/micro/atomic_file.h>
 #include <cstring>
 #include <fcntl.h>
+#include <filesystem>
+#include <regex>
 #include <stdexcept>
 #include <streambuf>
 #include <sys/stat.h>
@@ -147,6 +149,19 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
   write_file_atomically(path, [&](std::ostream& os) {
     os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   });
+}
+
+void remove_matching_files(const std::string& folder, const std::string& own) {
+  namespace fs = std::filesystem;
+  const std::regex pattern("(?:" + own + R"()(\.tmp-[0-9]+)?)");
+  std::error_code ec;
+  std::vector<fs::path> matching;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
+      matching.push_back(e.path());
+  for (const auto& f : matching)
+    if (!fs::remove(f, ec) && ec)
+      throw std::runtime_error("cannot remove '" + f.string() + "': " + ec.message());
 }
 
 } // namespace cosmic::micro

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <sstream>
 
 namespace cosmic::micro {
@@ -92,22 +91,6 @@ private:
   double rate_ = 0; ///< smoothed steps per second
 };
 
-namespace {
-/// Removes the files of `folder` whose names match `pattern` (this app's own outputs, and
-/// temporaries of their atomic writes), and nothing else.
-void remove_own_files(const fs::path& folder, const std::regex& pattern) {
-  std::error_code ec;
-  if (!fs::is_directory(folder, ec))
-    return;
-  std::vector<fs::path> own;
-  for (const auto& e : fs::directory_iterator(folder, ec))
-    if (e.is_regular_file() && std::regex_match(e.path().filename().string(), pattern))
-      own.push_back(e.path());
-  for (const auto& f : own)
-    fs::remove(f);
-}
-} // namespace
-
 void Runner::prepare_folder() {
   const char* results[] = {"response.csv", "consolidation.csv", "checkpoint.bin",
                            "grains.pvd",   "contacts.pvd",      "parameters.prm"};
@@ -122,12 +105,10 @@ void Runner::prepare_folder() {
       }
     if (opt_.overwrite) {
       // Only what a run writes: a user's own files, and folders, stay.
-      const std::string tmp = R"((\.tmp-[0-9]+)?)";
-      remove_own_files(dir_, std::regex(R"((?:(response|consolidation)\.csv|checkpoint\.bin|)"
-                                        R"((grains|contacts)\.pvd|parameters\.prm))" +
-                                        tmp));
-      remove_own_files(dir_ / "vtu", std::regex(R"((grains|contacts)_[0-9]+\.vtu)" + tmp));
-      remove_own_files(dir_ / "snapshots", std::regex(R"(snapshot_[0-9]+\.bin)" + tmp));
+      remove_matching_files(dir_.string(), R"(((response|consolidation)\.csv|checkpoint\.bin|)"
+                                           R"((grains|contacts)\.pvd|parameters\.prm))");
+      remove_matching_files((dir_ / "vtu").string(), R"((grains|contacts)_[0-9]+\.vtu)");
+      remove_matching_files((dir_ / "snapshots").string(), R"(snapshot_[0-9]+\.bin)");
     }
   }
   fs::create_directories(dir_ / "vtu");

@@ -135,12 +135,12 @@ TEST(RevMaterialPoint, SavedStateContinuesBitIdentically) {
   EXPECT_EQ(a.average.couple_stress, b.average.couple_stress);
   EXPECT_EQ(a.tangent, b.tangent);
 
-  RevMaterialPoint other(p.sample, r.basis == 0 ? 1 : 0, r.radius, params);
+  // An REV of another size (of the same basis grain) has another grain count.
+  RevMaterialPoint other(p.sample, r.basis, 1.6 * r.radius, params);
+  ASSERT_NE(other.members(), point.members());
   state.clear();
   state.seekg(0);
-  if (other.members() != point.members()) {
-    EXPECT_THROW(other.load(state), std::runtime_error);
-  }
+  EXPECT_THROW(other.load(state), std::runtime_error);
   std::stringstream garbage("not a state");
   EXPECT_THROW(copy.load(garbage), std::runtime_error);
 }

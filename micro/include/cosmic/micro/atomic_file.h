@@ -30,4 +30,9 @@ void write_file_atomically(const std::string& path, std::string_view bytes);
 /// The temporary file name used for `path` by this process: `<path>.tmp-<pid>`.
 std::string atomic_temp_path(const std::string& path);
 
+/// Removes the regular files of `folder` whose whole names match `own` (an ECMAScript regular
+/// expression: an app's own outputs), and the temporaries of atomic writes left of them;
+/// nothing else. A missing folder is no error. Throws std::runtime_error if a removal fails.
+void remove_matching_files(const std::string& folder, const std::string& own);
+
 } // namespace cosmic::micro
