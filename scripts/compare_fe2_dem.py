@@ -2,6 +2,7 @@
 """Compares an FE2 run with the pure-DEM run of the same specimen.
 
 Usage: compare_fe2_dem.py FE2_DIR DEM_DIR [-o file.png] [--table file.md]
+                          [--maps file.png] [--rev REV_DIR] [--maps-strain 0.03]
 
 Reads FE2_DIR/response.csv (fe2_biaxial) and DEM_DIR/response.csv (dem_biaxial); both have the
 columns eps11, eps22, eps_v, T11, T22 in SI units, compression negative. Draws
@@ -9,7 +10,9 @@ columns eps11, eps22, eps_v, T11, T22 in SI units, compression negative. Draws
   right: eps_v [%] against -eps22 [%] (positive = dilation);
 and prints (and writes with --table) a Markdown table: the secant stiffness at -eps22 = 0.1 %
 (from the first row), the peak of -T22 and its strain, -T22 at 5 % and 10 % (where reached),
-and eps_v at 2 % and 5 %. Writes FE2_DIR/comparison.png unless -o is given.
+and eps_v at 2 % and 5 %. Writes FE2_DIR/comparison.png unless -o is given. With --maps, also
+the maps of fe2_maps.py at -eps22 = maps-strain (DEM grain rotation beside FE2 phi, the REV
+study's REV_5 |<M>| from REV_DIR beside FE2 |m|).
 """
 
 import argparse
@@ -22,6 +25,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fe2_maps  # noqa: E402
 
 
 def read_response(path):
@@ -63,6 +68,9 @@ def main():
     ap.add_argument("dem")
     ap.add_argument("-o", "--output")
     ap.add_argument("--table")
+    ap.add_argument("--maps", help="also draw the maps (fe2_maps.py) into this PNG")
+    ap.add_argument("--rev", help="a rev_study output folder of DEM_DIR, for the |<M>| map")
+    ap.add_argument("--maps-strain", type=float, default=0.03)
     a = ap.parse_args()
     fe2 = read_response(os.path.join(a.fe2, "response.csv"))
     dem = read_response(os.path.join(a.dem, "response.csv"))
@@ -95,6 +103,8 @@ def main():
     out = a.output or os.path.join(a.fe2, "comparison.png")
     fig.savefig(out, dpi=120)
     print(f"wrote {out}")
+    if a.maps:
+        return fe2_maps.draw_or_report(a.fe2, a.dem, a.rev, a.maps_strain, a.maps, "compare_fe2_dem")
     return 0
 
 

@@ -7,8 +7,10 @@
 # Usage: scripts/run-fe2.sh [file.prm] [fe2_biaxial options, e.g. --overwrite or --restart]
 #   COSMIC_RANKS (default 2) sets the number of MPI ranks.
 # Results: output/fe2_biaxial/ (or the prm's 'Output/Directory'): response.csv, newton.csv,
-# fe2.pvd, comparison.png, comparison.md; see docs/fe2.md. If FE2 stops early, the comparison
-# of its converged steps is still drawn, and the script exits with FE2's status.
+# fe2.pvd, comparison.png, comparison.md, maps.png (at -eps22 = 3 %, beside the DEM's grain
+# rotation and the REV study's couple stress, output/rev_study); see docs/fe2.md. If FE2 stops
+# early, the comparison of its converged steps is still drawn, and the script exits with FE2's
+# status.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
@@ -20,6 +22,11 @@ if [ ! -f "$dem_out/response.csv" ]; then
   echo "== The pure-DEM reference ($dem_out) is missing: running it first (about 4 min)"
   build/apps/dem/dem_biaxial apps/dem/dem_biaxial.prm
   /usr/bin/python3 scripts/plot_response.py "$dem_out" -o "$dem_out/response.png"
+fi
+rev_out=output/rev_study
+if [ ! -f "$rev_out/rev_5.csv" ]; then
+  echo "== The REV study of the pure-DEM run ($rev_out, for the couple-stress map): a few seconds"
+  build/apps/rev/rev_study --input "$dem_out" --output "$rev_out" --overwrite
 fi
 mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
@@ -33,7 +40,8 @@ OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" || status=$
 out=$(sed -n '/^subsection Output/,/^end/s/^ *set Directory *= *//p' "$prm" | tail -n 1)
 out=${out:-output/fe2_biaxial}
 /usr/bin/python3 scripts/compare_fe2_dem.py "$out" "$dem_out" -o "$out/comparison.png" \
-  --table "$out/comparison.md"
-echo "figure: $out/comparison.png; table: $out/comparison.md; ParaView: $out/fe2.pvd"
+  --table "$out/comparison.md" --maps "$out/maps.png" --rev "$rev_out" ||
+  { [ "$status" = 0 ] && status=1; }
+echo "figures: $out/comparison.png, $out/maps.png; table: $out/comparison.md; ParaView: $out/fe2.pvd"
 # A run that stopped early (its converged steps are in response.csv) keeps its exit status.
 exit "$status"

@@ -2,8 +2,9 @@
 // (periodic) and T (minimal) on the homogeneous path of the biaxial test, against the pure-DEM
 // curve (docs/fe2.md, "Which REV").
 //
-//   rev_constraint_study [--input DIR] [--sizes 5,9,19] [--count K] [--final E]
-//                        [--increments N] [--output FILE] [--threads T]
+//   rev_constraint_study [--input DIR] [--sizes 5,9,19] [--constraints D,P,T] [--count K]
+//                        [--final E] [--increments N] [--relaxation continuation|descent]
+//                        [--quasi-static TOL] [--output FILE] [--threads T]
 //
 // DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm, its consolidated
 // state snapshots/snapshot_0000.bin and its response.csv. For each size n, about K (default 12)
@@ -12,11 +13,12 @@
 // 0.05), with gamma11 adjusted in every increment (Newton on the REV's own tangent) until
 // <T>11 = -p, as the side walls of the DEM hold it, and gamma12 = gamma21 = kappa = 0: the
 // path a homogeneous macro state asks of its material points. <T> is the rim-half average (the
-// FE2 default). Writes FILE (default DIR/../rev_constraints.csv): one row per size, constraint
-// and increment with the means over the points that still have an equilibrium. Prints the
-// summary table: secant stiffness at -0.1 %, peak -T22 and its strain, T22 at -1, -2 and -5 %,
-// eps_v at the peak and at the end, failed points and the cost per evaluation; the DEM's row
-// from its response.csv.
+// FE2 default). --relaxation and --quasi-static set the fallback of the REVs (the entries
+// Relaxation and Quasi-static tolerance of fe2_biaxial, rev_material_point.h). Writes FILE (default
+// DIR/../rev_constraints.csv): one row per size, constraint and increment with the means over the
+// points that still have an equilibrium. Prints the summary table: secant stiffness at -0.1 %, peak
+// -T22 and its strain, T22 at -1, -2 and -5 %, eps_v at the peak and at the end, failed points and
+// the cost per evaluation; the DEM's row from its response.csv.
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
 #include "options.h"
@@ -139,7 +141,8 @@ PointPath drive(const micro::Sample& source, int basis, double radius,
         r = &point.evaluate(k, true);
         ++out.evaluations;
         if (!r->converged)
-          throw std::runtime_error("no equilibrium at increment " + std::to_string(i));
+          throw std::runtime_error("no equilibrium at increment " + std::to_string(i) +
+                                   " (residual " + std::to_string(r->newton_residual) + ")");
         const double miss = r->average.stress(0, 0) + pressure;
         if (std::abs(miss) < 1e-3 * pressure)
           break;
@@ -186,16 +189,21 @@ void print_row(const char* name, const Summary& s, const std::string& extra) {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string input = "output/dem_biaxial", output, sizes_arg = "5,9,19";
+  std::string input = "output/dem_biaxial", output, sizes_arg = "5,9,19", kinds_arg = "D,P,T";
+  std::string relaxation = "continuation", quasi_text = "0";
   long count = 12, increments = 100, threads = 2;
-  double final_strain = 0.05;
+  double final_strain = 0.05, quasi_static = 0;
+  std::vector<int> kinds;
   std::string final_text = "0.05";
   apps::Options options("rev_constraint_study");
   options.text("--input", &input, "the dem_biaxial output folder", "DIR")
       .text("--sizes", &sizes_arg, "REV sizes, comma-separated", "5,9,19")
+      .text("--constraints", &kinds_arg, "of D, P and T, comma-separated", "D,P,T")
       .integer("--count", &count, 1, "REVs per size")
       .text("--final", &final_text, "final |eps22| of the path, in (0, 0.5)", "E")
       .integer("--increments", &increments, 1, "increments of the path")
+      .text("--relaxation", &relaxation, "the REVs' fallback relaxation", "continuation|descent")
+      .text("--quasi-static", &quasi_text, "the REVs' quasi-static tolerance (0: off)", "TOL")
       .text("--output", &output, "the table (default: rev_constraints.csv beside the input)",
             "FILE")
       .integer("--threads", &threads, 1, "OpenMP threads");
@@ -206,6 +214,17 @@ int main(int argc, char** argv) {
     final_strain = x.value_or(0.0);
     if (!x || !(final_strain > 0 && final_strain < 0.5))
       throw apps::UsageError("--final needs a strain in (0, 0.5), got '" + final_text + "'");
+    if (relaxation != "continuation" && relaxation != "descent")
+      throw apps::UsageError("--relaxation is continuation or descent, not '" + relaxation + "'");
+    const auto t = apps::parse_number(quasi_text);
+    quasi_static = t.value_or(-1.0);
+    if (!t || !(quasi_static >= 0))
+      throw apps::UsageError("--quasi-static needs a tolerance >= 0, got '" + quasi_text + "'");
+    for (const char* c : {"D", "P", "T"})
+      if (("," + kinds_arg + ",").find(std::string(",") + c + ",") != std::string::npos)
+        kinds.push_back(c[0] == 'D' ? 0 : c[0] == 'P' ? 1 : 2);
+    if (kinds.empty() || kinds_arg.find_first_not_of("DPT,") != std::string::npos)
+      throw apps::UsageError("--constraints lists D, P and/or T, not '" + kinds_arg + "'");
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
@@ -229,9 +248,9 @@ int main(int argc, char** argv) {
     std::printf("%-14s %9s %9s %8s %9s %9s %9s %8s %8s\n", "", "E0.1 MPa", "peak kPa", "at %",
                 "-T22 1%", "-T22 2%", "-T22 5%", "ev pk %", "ev end %");
     print_row("DEM", summarize(dem), "(" + input + "/response.csv)");
-    const coupling::RevBoundary kinds[] = {coupling::RevBoundary::affine,
-                                           coupling::RevBoundary::periodic,
-                                           coupling::RevBoundary::minimal};
+    const coupling::RevBoundary boundaries[] = {coupling::RevBoundary::affine,
+                                                coupling::RevBoundary::periodic,
+                                                coupling::RevBoundary::minimal};
     const char* labels[] = {"D", "P", "T"};
     for (const long n : sizes) {
       const double radius = 0.5 * static_cast<double>(n) * d;
@@ -240,10 +259,13 @@ int main(int argc, char** argv) {
       if (basis.empty())
         throw std::runtime_error("no grain lies a REV_" + std::to_string(n) +
                                  " radius from every wall");
-      for (int kind = 0; kind < 3; ++kind) {
+      for (const int kind : kinds) {
         coupling::RevMaterialParameters params;
         params.stress = coupling::RevStressDefinition::rim_half;
-        params.boundary = kinds[kind];
+        params.boundary = boundaries[kind];
+        params.relaxation = relaxation == "descent" ? coupling::RevRelaxation::descent
+                                                    : coupling::RevRelaxation::continuation;
+        params.quasi_static_tolerance = quasi_static;
         std::vector<PointPath> paths(basis.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)

@@ -36,6 +36,10 @@ const char* to_string(RevSolvePath p) {
   return "?";
 }
 
+const char* to_string(RevRelaxation r) {
+  return r == RevRelaxation::descent ? "descent" : "continuation";
+}
+
 const char* to_string(RevBoundary b) {
   switch (b) {
   case RevBoundary::affine:
@@ -65,6 +69,8 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.max_grain_move > 0.0, "max_grain_move must be > 0");
   check(params_.max_substeps >= 1, "max_substeps must be >= 1");
   check(params_.max_relaxation_iterations >= 1, "max_relaxation_iterations must be >= 1");
+  check(params_.max_descent_iterations >= 1, "max_descent_iterations must be >= 1");
+  check(params_.quasi_static_tolerance >= 0.0, "quasi_static_tolerance must be >= 0");
   check(params_.boundary == RevBoundary::affine || params_.solver == RevSolver::newton,
         std::string("boundary ") + to_string(params_.boundary) +
             " needs solver newton (the dynamics hold the boundary particles, as affine does)");
@@ -339,18 +345,36 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.converged = true;
     }
   };
-  // Pseudo-transient continuation from q, then Newton without the move limit.
+  // The relaxation from q, then Newton without the move limit; a relaxed state within the
+  // quasi-static tolerance is kept if Newton cannot polish it.
   const auto try_relaxed = [&](Eigen::VectorXd& q) {
     const Eigen::VectorXd b = constraint_values(k);
-    response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
-    const micro::StaticSolverReport rep = solver->solve(q, b);
+    const double quasi = params_.quasi_static_tolerance;
+    if (params_.relaxation == RevRelaxation::descent)
+      response_.newton_iterations +=
+          solver->descend(q, b, params_.max_descent_iterations,
+                          quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance);
+    else
+      response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
+    const Eigen::VectorXd relaxed = q;
+    micro::StaticSolverReport rep = solver->solve(q, b);
+    bool quasi_static = false;
+    if (!(rep.converged && rep.stable) && quasi > 0) {
+      q = relaxed;
+      const int iterations = rep.iterations;
+      rep = solver->linearize(q, b);
+      rep.iterations = iterations;
+      // Factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent).
+      quasi_static = rep.residual_ratio <= quasi && rep.min_pivot_ratio != 0.0;
+    }
     response_.newton_iterations += rep.iterations;
     response_.newton_residual = rep.residual_ratio;
     response_.zero_modes = rep.zero_modes;
     response_.newton_converged = rep.converged;
     response_.min_pivot_ratio = rep.min_pivot_ratio;
-    if (rep.converged && rep.stable) {
+    if ((rep.converged && rep.stable) || quasi_static) {
       at_newton_equilibrium = true;
+      response_.quasi_static = quasi_static;
       apply(trial_, q);
       response_.path = RevSolvePath::relaxed;
       response_.converged = true;

@@ -170,11 +170,17 @@ bool CosseratProblem::evaluate_model(std::string& failure) {
     local_failure = 1;
     failure = e.what();
   }
-  // Every rank must take the same decision, so a failure anywhere is a failure everywhere.
-  const int any_failure = Utilities::MPI::max(local_failure, comm_);
-  if (any_failure && !local_failure)
-    failure = "constitutive failure on another rank";
-  return !any_failure;
+  // Every rank must take the same decision, so a failure anywhere is a failure everywhere; the
+  // lowest failing rank's message, which names the point, reaches every rank.
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm_);
+  const unsigned int first =
+      Utilities::MPI::min(local_failure ? Utilities::MPI::this_mpi_process(comm_) : n_ranks, comm_);
+  if (first == n_ranks)
+    return true;
+  if (n_ranks > 1)
+    failure =
+        "rank " + std::to_string(first) + ": " + Utilities::MPI::broadcast(comm_, failure, first);
+  return false;
 }
 
 void CosseratProblem::assemble_system(bool with_matrix,

@@ -210,6 +210,11 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
     if (!factorize())
       return rep;
   }
+  assess(rep);
+  return rep;
+}
+
+void StaticEquilibrium::assess(StaticSolverReport& rep) const {
   rep.zero_modes = zero_modes_;
   if (sparse_) {
     Eigen::SparseMatrix<double> S = Kr_sparse_;
@@ -228,6 +233,18 @@ StaticSolverReport StaticEquilibrium::solve(Eigen::VectorXd& q, const Eigen::Vec
     rep.min_pivot_ratio = d.size() ? d.minCoeff() / d.cwiseAbs().maxCoeff() : 1.0;
   }
   rep.stable = rep.min_pivot_ratio > 0.0;
+}
+
+StaticSolverReport StaticEquilibrium::linearize(Eigen::VectorXd& q, const Eigen::VectorXd& b) {
+  check(q.size() == contacts_.dofs(), "the configuration has the wrong size");
+  check(b.size() == constraints_.equations(), "the right-hand side has the wrong size");
+  StaticSolverReport rep;
+  Eigen::VectorXd z, rz;
+  rep.residual_ratio = start(q, b, z, rz);
+  assemble(params_.regularization);
+  if (!factorize())
+    return rep;
+  assess(rep);
   return rep;
 }
 
@@ -263,6 +280,87 @@ int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int m
     rz = rt;
     meas = mt;
   }
+  return it;
+}
+
+int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations,
+                               double tolerance) {
+  Eigen::VectorXd z, rz;
+  double meas = start(q, b, z, rz);
+  // Mass per master: its own scaled stiffness, floored at a fraction of the mean (rattlers).
+  const auto diagonal = [&]() {
+    assemble(0.0);
+    Eigen::VectorXd d(z.size());
+    for (Eigen::Index k = 0; k < z.size(); ++k)
+      d(k) = sparse_ ? Kr_sparse_.coeff(k, k) : Kr_(k, k);
+    const double mean = d.size() ? d.cwiseAbs().mean() : 1.0;
+    return d.cwiseMax(1e-2 * (mean > 0 ? mean : 1.0)).eval();
+  };
+  Eigen::VectorXd mass = diagonal(); // in scaled coordinates y = z / scale
+  const Eigen::VectorXd inv_sqrt_m = mass.cwiseSqrt().cwiseInverse();
+  // In w = sqrt(m) y every dof has unit mass and frequency ~1: dt ~ 0.1..1.
+  const double dt_max = 1.0, f_inc = 1.1, f_dec = 0.5, alpha0 = 0.1, f_alpha = 0.99;
+  const int n_min = 5;
+  double dt = 0.1, alpha = alpha0;
+  int positive = 0;
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(z.size()); // dw/dt
+  const auto force = [&](const Eigen::VectorXd& r) {   // dV/dw: scaled force / sqrt(m)
+    return scale_.cwiseProduct(r).cwiseProduct(inv_sqrt_m).eval();
+  };
+  Eigen::VectorXd F = force(rz);
+  StaticContactState trial;
+  Eigen::VectorXd qt;
+  int it = 0;
+  for (; it < max_iterations && meas > tolerance; ++it) {
+    const double P = F.dot(v);
+    if (P > 0.0) {
+      const double vn = v.norm(), fn = F.norm();
+      if (fn > 0.0)
+        v = (1.0 - alpha) * v + alpha * vn / fn * F;
+      if (++positive > n_min) {
+        dt = std::min(dt * f_inc, dt_max);
+        alpha *= f_alpha;
+      }
+    } else {
+      v.setZero();
+      dt *= f_dec;
+      alpha = alpha0;
+      positive = 0;
+    }
+    v += dt * F; // semi-implicit Euler, unit masses
+    Eigen::VectorXd dw = dt * v;
+    // z = scale * y, y = w / sqrt(m): at most 0.05 length per dof and step.
+    Eigen::VectorXd dz = scale_.cwiseProduct(inv_sqrt_m.cwiseProduct(dw));
+    const double step = largest_move(dz);
+    if (step > 0.05 * length_) {
+      dz *= 0.05 * length_ / step;
+      v *= 0.05 * length_ / step;
+    }
+    const Eigen::VectorXd zt = z + dz;
+    qt = constraints_.expand(zt, b);
+    contacts_.evaluate(qt, false, trial);
+    if (!(trial.max_overlap_ratio <= params_.max_overlap_ratio)) {
+      v.setZero();
+      dt *= f_dec;
+      positive = 0;
+      continue;
+    }
+    const Eigen::VectorXd rt = constraints_.Z().transpose() * trial.resultant;
+    std::swap(state_, trial);
+    const double mt = measure(rt);
+    if (!std::isfinite(mt)) {
+      std::swap(state_, trial);
+      v.setZero();
+      dt *= f_dec;
+      continue;
+    }
+    z = zt;
+    q = qt;
+    rz = rt;
+    meas = mt;
+    F = force(rz);
+  }
+  contacts_.evaluate(q, true, state_);
   return it;
 }
 

@@ -358,6 +358,56 @@ TEST(RevMaterialPointNewton, FallbackReachesEquilibriumAndRevertsBitIdentically)
   EXPECT_EQ(polished.evaluate(big, true).average.stress, c.average.stress);
 }
 
+TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  RevMaterialPoint exact(p.sample, r.basis, r.radius);
+  const coupling::RevResult ref = exact.evaluate(k, true).average;
+  // Newton's result refused (any grain motion is "too far"): the descent reaches the same
+  // equilibrium, and Newton polishes it.
+  coupling::RevMaterialParameters forced;
+  forced.max_grain_move = 1e-14;
+  forced.relaxation = coupling::RevRelaxation::descent;
+  {
+    RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
+    const auto& x = point.evaluate(k, true);
+    EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
+    EXPECT_FALSE(x.quasi_static);
+    EXPECT_TRUE(x.condensed_tangent);
+    EXPECT_LT(x.newton_residual, 1e-9);
+    EXPECT_LT(relative_difference(x.average, ref, p.mean_diameter), 1e-8);
+  }
+  // A Newton tolerance below round-off cannot be reached: Newton cannot polish the descent's
+  // state. Without the quasi-static tolerance the REV has no equilibrium; with it, the
+  // descent's state is taken (it stops at 1e-3 of the tolerance), with the condensed tangent of
+  // that state. Its averages are those of the equilibrium to about the tolerance.
+  forced.newton.tolerance = 1e-17;
+  forced.max_descent_iterations = 5000;
+  forced.relaxed_fallback = true;
+  forced.max_relaxation_steps = forced.ramp_steps + 1; // no dynamics to fall back on
+  forced.unbalanced_tolerance = 1e-14;
+  {
+    RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
+    EXPECT_FALSE(point.evaluate(k, true).newton_converged);
+  }
+  for (const double tolerance : {1e-3, 1e-5}) {
+    forced.quasi_static_tolerance = tolerance;
+    RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
+    const auto& x = point.evaluate(k, true);
+    ASSERT_TRUE(x.converged) << tolerance;
+    EXPECT_TRUE(x.quasi_static);
+    EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
+    EXPECT_LE(x.newton_residual, 1e-3 * tolerance);
+    EXPECT_TRUE(x.condensed_tangent);
+    EXPECT_TRUE(x.tangent.allFinite());
+    EXPECT_LT(relative_difference(x.average, ref, p.mean_diameter), 10 * tolerance);
+    point.commit();
+  }
+  forced.quasi_static_tolerance = -1;
+  EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);
+}
+
 TEST(RevMaterialPointNewton, RattlersAreRegularizedWithoutChangingTheAverages) {
   // The source with the basis grain shrunk to 95 % about its centre: it touches nothing.
   const auto& p = test::relaxed_packing();

@@ -29,6 +29,13 @@ add_test(NAME app.fe2_biaxial.small_response
 set_tests_properties(app.fe2_biaxial.small_response PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
+# Their ParaView output, read back: rigid platens and side walls, couple stress, 1 rank = 2.
+add_test(NAME app.fe2_biaxial.small_fields
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fields.py
+                 ${work}/output/fe2_small ${work}/output/fe2_small_np2)
+set_tests_properties(app.fe2_biaxial.small_fields PROPERTIES
+                     FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
+
 # The small run with the periodic REV constraint P (1 rank): confined first row, compressed
 # later rows (the 1-rank file is compared with itself).
 file(WRITE ${work}/periodic.prm "include ${small}\nsubsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n end\nend\nsubsection Output\n set Directory = output/fe2_small_periodic\nend\n")

@@ -240,6 +240,53 @@ TEST(StaticEquilibrium, SensitivitiesEqualDifferencesOfSolves) {
   EXPECT_LT((fd_R - dR.col(0)).norm(), 1e-4 * dR.col(0).norm());
 }
 
+TEST(StaticEquilibrium, DescentFromAFarStartReachesAStableEquilibrium) {
+  // The held frame compressed by 0.2 % and by 1 % while the free grains stay where they were:
+  // their overlaps with the frame are 5x and 25x those of the consolidated state. The inertial
+  // descent, on forces alone, reaches a stable equilibrium, which Newton polishes. At 0.2 % it
+  // is the one Newton reaches from the affine predictor; at 1 % Newton from that predictor ends
+  // on a saddle of this packing (negative pivot), which the descent, a dynamics, avoids.
+  const Assembly& a = assembly();
+  StaticContacts c(a.sample);
+  const DofConstraints k = hold_all(a);
+  const Eigen::VectorXd q0 = c.configuration(a.sample);
+  for (const double strain : {-2e-3, -1e-2}) {
+    SCOPED_TRACE(strain);
+    const Eigen::VectorXd b = held_values(a, q0, strain);
+    StaticEquilibrium solver(c, k, a.d);
+    Eigen::VectorXd q = q0;
+    const int evaluations = solver.descend(q, b, 20000, 1e-6);
+    EXPECT_LT(evaluations, 20000);
+    EXPECT_LT(k.violation(q, b), 1e-15); // the descent moves the masters only
+    const auto lin = solver.linearize(q, b);
+    EXPECT_LE(lin.residual_ratio, 1e-6);
+    EXPECT_FALSE(lin.converged); // linearize() does not iterate
+    EXPECT_TRUE(lin.stable) << lin.min_pivot_ratio;
+    const auto rep = solver.solve(q, b); // Newton polishes it
+    ASSERT_TRUE(rep.converged && rep.stable) << rep.residual_ratio << " " << rep.min_pivot_ratio;
+    EXPECT_LE(rep.iterations, 6);
+    if (strain == -2e-3) {
+      Eigen::VectorXd q_newton = q0;
+      for (int g = 0; g < a.sample.size(); ++g)
+        q_newton.segment<2>(3 * g) *= 1 + strain; // the affine predictor
+      StaticEquilibrium newton(c, k, a.d);
+      const auto ref = newton.solve(q_newton, b);
+      ASSERT_TRUE(ref.converged && ref.stable) << ref.residual_ratio << " " << ref.min_pivot_ratio;
+      EXPECT_LT((q - q_newton).cwiseAbs().maxCoeff(), 1e-6 * a.d);
+    }
+    // At the equilibrium, linearize() gives the sensitivities of solve().
+    const Eigen::VectorXd db = held_values(a, q0, -1.0) - held_values(a, q0, 0.0);
+    Eigen::MatrixXd dq, dR, dq2, dR2;
+    solver.sensitivities(db, dq, dR);
+    StaticEquilibrium other(c, k, a.d);
+    Eigen::VectorXd q2 = q;
+    other.linearize(q2, b);
+    other.sensitivities(db, dq2, dR2);
+    EXPECT_LT((dq - dq2).norm(), 1e-8 * dq.norm());
+    EXPECT_LT((dR - dR2).norm(), 1e-8 * dR.norm());
+  }
+}
+
 TEST(DofConstraints, RefusesDependentAndBadEquations) {
   DofConstraints k(6);
   k.add({{0, 1.0}, {1, 1.0}});

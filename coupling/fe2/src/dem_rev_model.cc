@@ -72,6 +72,18 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "periodic and minimal: an increment the REV's Newton cannot take is split "
                     "into up to this many substeps before the point fails (and the macro step "
                     "is cut back), >= 1.");
+  prm.declare_entry("Relaxation", "continuation", P::Selection("continuation|descent"),
+                    "How an REV that Newton (and its substeps) could not take is relaxed before "
+                    "Newton polishes it; also D's first fallback before its dynamics: "
+                    "continuation (pseudo-transient, damped Newton steps) | descent (inertial, "
+                    "FIRE, forces only: it follows a collapsing REV through its rearrangement).");
+  prm.declare_entry("Max descent iterations", std::to_string(d.max_descent_iterations),
+                    P::Integer(), "Relaxation = descent: force evaluations, >= 1.");
+  prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
+                    "A relaxed REV whose largest force on a free grain is at most this fraction "
+                    "of the mean contact force, and which Newton cannot polish to its tolerance, "
+                    "is accepted as it is (its stress is then off by about this fraction), >= 0; "
+                    "0: never.");
   prm.declare_entry("Threads", "1", P::Integer(),
                     "OpenMP threads per MPI rank for the REVs of the rank, >= 1.");
 }
@@ -100,6 +112,12 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
         "Boundary constraint", boundary + " needs Solver = newton");
   r.max_substeps = prm.get_integer("Max substeps");
   check(r.max_substeps >= 1, "Max substeps", "must be >= 1");
+  r.relaxation = prm.get("Relaxation") == "descent" ? coupling::RevRelaxation::descent
+                                                    : coupling::RevRelaxation::continuation;
+  r.max_descent_iterations = prm.get_integer("Max descent iterations");
+  check(r.max_descent_iterations >= 1, "Max descent iterations", "must be >= 1");
+  r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
+  check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
   set_parameters(n, r, threads);

@@ -64,6 +64,18 @@ struct CosseratKinematics {
 /// How the interior equilibrium is found (see the file comment).
 enum class RevSolver { newton, dynamic };
 
+/// How an REV that Newton (and, under P and T, its substeps) could not take is relaxed before
+/// Newton polishes it (docs/method.md section 6).
+enum class RevRelaxation {
+  /// Pseudo-transient continuation (micro::StaticEquilibrium::relax): damped Newton steps.
+  continuation,
+  /// Inertial descent (micro::StaticEquilibrium::descend, FIRE): forces only; it follows an
+  /// REV that collapses through its rearrangement as the damped dynamics do.
+  descent,
+};
+
+const char* to_string(RevRelaxation r);
+
 /// Which path an evaluation took.
 enum class RevSolvePath {
   newton,           ///< static Newton from the predictor
@@ -119,10 +131,20 @@ struct RevMaterialParameters {
   /// P and T, which have no dynamic fallback: an increment Newton cannot take is split into 2,
   /// 4, ... up to this many equal substeps, each from the last, before the REV gives up, >= 1.
   int max_substeps = 16;
-  /// P and T, when the substeps fail too: iterations of the pseudo-transient continuation
-  /// (micro::StaticEquilibrium::relax) from the predictor, then Newton without the move limit;
-  /// the point fails if that ends unconverged or unstable, >= 1.
+  /// P and T when the substeps fail too, and D before its dynamics (relaxed_fallback): the
+  /// relaxation from the predictor, then Newton without the move limit; the point fails if that
+  /// ends unconverged or unstable (but see quasi_static_tolerance).
+  RevRelaxation relaxation = RevRelaxation::continuation;
+  /// Iterations of the continuation, >= 1.
   int max_relaxation_iterations = 3000;
+  /// Force evaluations of the descent, >= 1; it stops early at 1e-3 of quasi_static_tolerance
+  /// (or at the Newton tolerance if that is 0).
+  int max_descent_iterations = 20000;
+  /// A relaxed state whose residual (the measure of Newton's tolerance: largest |F|, |M|/l over
+  /// the free dofs over the mean contact force) is at most this, and which Newton cannot polish,
+  /// is accepted as it is, with the condensed tangent of that state. Its stress then differs
+  /// from an exact equilibrium's by about this fraction of the mean contact force's. 0: never.
+  double quasi_static_tolerance = 0;
   /// D: when Newton fails, try the continuation (and Newton without the move limit) before the
   /// dynamics, and again on the dynamics' end state if Newton cannot polish it.
   bool relaxed_fallback = true;
@@ -159,6 +181,9 @@ struct RevMaterialResponse {
   /// The last static solve: converged, and the smallest / largest pivot of the symmetric part
   /// of its reduced stiffness (negative: unstable).
   bool newton_converged = false;
+  /// The equilibrium is a relaxed state within quasi_static_tolerance that Newton could not
+  /// polish (newton_residual is its residual).
+  bool quasi_static = false;
   double min_pivot_ratio = 0;
 };
 

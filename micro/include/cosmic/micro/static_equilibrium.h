@@ -70,6 +70,22 @@ public:
   /// polishes. Returns the iterations taken; q is the last iterate.
   int relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations);
 
+  /// Damped inertial descent (FIRE, Bitzek et al. 2006, PRL 97:170201) from q towards an
+  /// equilibrium for b: the masters move as unit masses in coordinates scaled by the square root
+  /// of their stiffness (each dof then has about the same frequency), with the velocity turned
+  /// towards the force and stopped whenever it points against it. It needs forces only and
+  /// follows a collapsing REV through its rearrangement as the damped dynamics do. Stops when
+  /// the forces are within `tolerance` (the measure of solve()) or after `max_iterations`
+  /// force evaluations; returns the evaluations taken; q is the last iterate.
+  int descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations, double tolerance);
+
+  /// The stiffness at q (projected on the constraints for b) without iterating: the report's
+  /// residual_ratio, stable and min_pivot_ratio are those of q, `converged` stays false, and
+  /// sensitivities() then hold at q (if the stiffness could be factorized: min_pivot_ratio
+  /// != 0 or stable). For a state that the descent left within a tolerance Newton cannot
+  /// polish.
+  StaticSolverReport linearize(Eigen::VectorXd& q, const Eigen::VectorXd& b);
+
   /// After a converged solve: for p columns of db/dparameters (m x p), dq (n x p) and the
   /// constraint forces' dR (n x p), from the factorization of the last state.
   void sensitivities(const Eigen::MatrixXd& db, Eigen::MatrixXd& dq, Eigen::MatrixXd& dR) const;
@@ -92,6 +108,8 @@ private:
   /// overlap exceeds the limit or the measure is not finite.
   double try_masters(const Eigen::VectorXd& zt, const Eigen::VectorXd& b, Eigen::VectorXd& qt,
                      Eigen::VectorXd& rt, StaticContactState& previous);
+  /// zero_modes, min_pivot_ratio and stable of the factorized state into `rep`.
+  void assess(StaticSolverReport& rep) const;
   void assemble(double regularization); ///< K, Kr (regularized by mu), from state_
   bool factorize();                     ///< LU of Kr; false if singular
 
