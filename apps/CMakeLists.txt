@@ -1,4 +1,6 @@
-# apps: thin executables that read a .prm and wire the layers together.
+# apps: thin executables that read a .prm and wire the layers together, and the run driver of
+# dem_biaxial (apps/dem: a static library without deal.II, built in every configuration; only
+# its .prm layer and the executable need deal.II).
 if(COSMIC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
@@ -15,8 +17,8 @@ if(COSMIC_WITH_DEALII)
   add_library(cosmic::app_parameter_file ALIAS cosmic_app_parameter_file)
 endif()
 
+add_subdirectory(dem)
 if(COSMIC_WITH_DEALII)
-  add_subdirectory(dem)
   add_subdirectory(rev)
 endif()
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)

@@ -13,7 +13,6 @@ add_library(cosmic_micro
   src/sample_io.cc
   src/packing.cc
   src/biaxial.cc
-  src/biaxial_run.cc
   src/atomic_file.cc
   src/checked_file.cc
   src/crc32.cc

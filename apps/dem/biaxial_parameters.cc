@@ -11,7 +11,7 @@ namespace Patterns = dealii::Patterns;
 
 void declare_biaxial_parameters(ParameterHandler& prm) {
   const micro::BiaxialParameters d;
-  const micro::BiaxialRunOptions r;
+  const BiaxialRunOptions r;
   auto num = [](double v) {
     std::ostringstream os;
     os.precision(12);
@@ -160,7 +160,7 @@ private:
 } // namespace
 
 void parse_biaxial_parameters(ParameterHandler& prm, micro::BiaxialParameters& p,
-                              micro::BiaxialRunOptions& run) {
+                              BiaxialRunOptions& run) {
   {
     Reader r(prm, "Specimen");
     p.width = r.positive("Width");
@@ -249,7 +249,7 @@ micro::BiaxialParameters read_biaxial_run(const std::string& dir) {
   declare_biaxial_parameters(prm);
   read_parameter_file(prm, dir + "/parameters.prm");
   micro::BiaxialParameters p;
-  micro::BiaxialRunOptions run;
+  BiaxialRunOptions run;
   parse_biaxial_parameters(prm, p, run);
   p.threads = 1;
   return p;

@@ -4,10 +4,10 @@
 /// meaning), parses a file, and checks what a pattern cannot (strict positivity, E/p, the time
 /// step against the stability bound), naming the offending entry.
 
+#include "biaxial_run.h"
 #include "parameter_file.h"
 
 #include <cosmic/micro/biaxial.h>
-#include <cosmic/micro/biaxial_run.h>
 #include <deal.II/base/parameter_handler.h>
 #include <stdexcept>
 #include <string>
@@ -18,7 +18,7 @@ void declare_biaxial_parameters(dealii::ParameterHandler& prm);
 
 /// Reads the entries into the structs; throws InputError for values out of range.
 void parse_biaxial_parameters(dealii::ParameterHandler& prm, micro::BiaxialParameters& p,
-                              micro::BiaxialRunOptions& run);
+                              BiaxialRunOptions& run);
 
 /// Checks that need the built packing: the time step against the stability bound.
 void check_biaxial_test(const micro::BiaxialTest& test);

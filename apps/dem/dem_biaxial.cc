@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     if (!file.empty())
       apps::read_parameter_file(prm, file);
     micro::BiaxialParameters params;
-    micro::BiaxialRunOptions run;
+    apps::BiaxialRunOptions run;
     apps::parse_biaxial_parameters(prm, params, run);
     if (threads > 0)
       params.threads = threads;
@@ -70,8 +70,8 @@ int main(int argc, char** argv) {
     prm.print_parameters(os, dealii::ParameterHandler::PRM);
     run.parameters_text = os.str();
     const apps::FolderLock lock(run.output_directory, "dem_biaxial");
-    const micro::RunStatus status = micro::run_biaxial(test, run);
-    if (status == micro::RunStatus::stopped && stop_signal != 0)
+    const apps::RunStatus status = apps::run_biaxial(test, run);
+    if (status == apps::RunStatus::stopped && stop_signal != 0)
       return 128 + stop_signal;
     return static_cast<int>(status);
   } catch (const cosmic::apps::InputError& e) {

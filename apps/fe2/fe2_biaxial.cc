@@ -141,7 +141,7 @@ int run(int argc, char** argv) {
   apps::read_parameter_file(prm, apps::default_parameter_file(file, "fe2_biaxial.prm"));
 
   micro::BiaxialParameters dem;
-  micro::BiaxialRunOptions dem_run;
+  apps::BiaxialRunOptions dem_run;
   prm.enter_subsection("DEM");
   try {
     apps::parse_biaxial_parameters(prm, dem, dem_run);

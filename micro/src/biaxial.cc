@@ -7,6 +7,15 @@
 
 namespace cosmic::micro {
 
+std::uint64_t fnv1a64(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
 std::string BiaxialParameters::fingerprint() const {
   std::ostringstream os;
   os.precision(17);

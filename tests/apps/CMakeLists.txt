@@ -1,5 +1,17 @@
-# Whole-app tests: bad input is refused with a message naming the entry and a non-zero exit;
-# a tiny run finishes and restarts.
+# test_apps: the run driver of dem_biaxial, cosmic::dem_run (apps/dem); no deal.II, so it runs
+# in every configuration.
+add_executable(test_apps
+  test_biaxial_run.cc
+)
+target_link_libraries(test_apps PRIVATE cosmic::dem_run cosmic::test_common GTest::gtest_main
+                      cosmic::warnings)
+gtest_discover_tests(test_apps TEST_PREFIX apps. DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
+
+# Whole-app tests (the executables read a .prm, so they need deal.II): bad input is refused
+# with a message naming the entry and a non-zero exit; a tiny run finishes and restarts.
+if(NOT COSMIC_WITH_DEALII)
+  return()
+endif()
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 

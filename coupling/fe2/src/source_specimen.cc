@@ -1,5 +1,5 @@
 #include <cosmic/fe2/source_specimen.h>
-#include <cosmic/micro/biaxial_run.h>
+#include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <filesystem>
 #include <stdexcept>

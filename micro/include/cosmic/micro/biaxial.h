@@ -58,6 +58,10 @@ struct BiaxialParameters {
   std::string fingerprint() const;
 };
 
+/// 64-bit FNV-1a hash. fnv1a64(parameters.fingerprint()) is the run id of the snapshots of a
+/// biaxial run (ContactNetworkSnapshot::run_id).
+std::uint64_t fnv1a64(const std::string& text);
+
 /// One row of the macroscopic response.
 struct BiaxialResponse {
   std::int64_t step = 0;
@@ -76,8 +80,8 @@ public:
 
   /// Builds the packing and the sample (throws std::invalid_argument on bad parameters).
   explicit BiaxialTest(const BiaxialParameters& p);
-  /// Throws std::invalid_argument if the time step exceeds the stability bound (run_biaxial
-  /// calls it; an app may check first to name its own input entry).
+  /// Throws std::invalid_argument if the time step exceeds the stability bound (a run driver
+  /// calls it before the first step; an app may check first to name its own input entry).
   void check() const;
 
   /// Advances one time step, switching stages when their criteria are met.

@@ -1,7 +1,8 @@
+#include "biaxial_run.h"
+
 #include <chrono>
 #include <cmath>
 #include <cosmic/micro/atomic_file.h>
-#include <cosmic/micro/biaxial_run.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/checked_file.h>
 #include <cosmic/micro/snapshot_io.h>
@@ -12,18 +13,10 @@
 #include <iostream>
 #include <sstream>
 
-namespace cosmic::micro {
+namespace cosmic::apps {
 
 namespace fs = std::filesystem;
-
-std::uint64_t fnv1a64(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+using namespace micro;
 
 std::string response_csv_header() {
   return "step,time,eps11,eps22,eps_v,T11,T22,kinetic_energy,coordination,max_overlap_ratio,"
@@ -345,4 +338,4 @@ RunStatus run_biaxial(BiaxialTest& test, const BiaxialRunOptions& options) {
   return runner.run();
 }
 
-} // namespace cosmic::micro
+} // namespace cosmic::apps

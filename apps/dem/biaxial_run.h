@@ -1,8 +1,9 @@
 #pragma once
 /// @file biaxial_run.h
-/// Runs a BiaxialTest to the end with everything a long run needs: an output folder, the
-/// response time series, ParaView and binary contact-network snapshots, progress on the
-/// terminal, checkpoints (periodic and on a stop request), restart, and blow-up reports.
+/// The run driver of dem_biaxial (library cosmic::dem_run, no deal.II): runs a BiaxialTest to the
+/// end with everything a long run needs: an output folder, the response time series, ParaView and
+/// binary contact-network snapshots, progress on the terminal, checkpoints (periodic and on a stop
+/// request), restart, and blow-up reports.
 ///
 /// Output folder layout:
 ///   response.csv         compression stage, one row every `response_interval` steps
@@ -20,7 +21,7 @@
 #include <iosfwd>
 #include <string>
 
-namespace cosmic::micro {
+namespace cosmic::apps {
 
 struct BiaxialRunOptions {
   std::string output_directory = "output/dem_biaxial";
@@ -43,12 +44,9 @@ enum class RunStatus : int { finished = 0, stopped = 2, blow_up = 3 };
 /// Runs (or, with options.restart, continues) the test. Throws std::runtime_error for I/O
 /// problems and refused folders; returns blow_up after reporting the step, grain and the last
 /// checkpoint.
-RunStatus run_biaxial(BiaxialTest& test, const BiaxialRunOptions& options);
-
-/// 64-bit FNV-1a hash, used as the run id of snapshots (of the parameters' fingerprint).
-std::uint64_t fnv1a64(const std::string& text);
+RunStatus run_biaxial(micro::BiaxialTest& test, const BiaxialRunOptions& options);
 
 /// The CSV header of response.csv / consolidation.csv.
 std::string response_csv_header();
 
-} // namespace cosmic::micro
+} // namespace cosmic::apps
