@@ -1,6 +1,6 @@
-# apps: thin executables that read a .prm and wire the layers together, and the run driver of
-# dem_biaxial (apps/dem: a static library without deal.II, built in every configuration; only
-# its .prm layer and the executable need deal.II).
+# apps: thin executables that read a .prm and wire the layers together, and the study drivers
+# they run (apps/dem, apps/rev: static libraries without deal.II, built in every configuration;
+# only their .prm layers and executables need deal.II).
 if(COSMIC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
@@ -18,9 +18,7 @@ if(COSMIC_WITH_DEALII)
 endif()
 
 add_subdirectory(dem)
-if(COSMIC_WITH_DEALII)
-  add_subdirectory(rev)
-endif()
+add_subdirectory(rev)
 if(COSMIC_WITH_DEALII AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/macro/CMakeLists.txt)
   add_subdirectory(macro)
 endif()

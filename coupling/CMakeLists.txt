@@ -10,7 +10,6 @@ add_library(cosmic_coupling
   src/homogenizer_index.cc
   src/basis_particles.cc
   src/rev_output.cc
-  src/rev_study.cc
 )
 add_library(cosmic::coupling ALIAS cosmic_coupling)
 target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

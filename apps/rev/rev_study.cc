@@ -9,8 +9,8 @@
 #include "cli.h"
 #include "folder_lock.h"
 #include "options.h"
+#include "rev_study_driver.h"
 
-#include <cosmic/coupling/rev_study.h>
 #include <deal.II/base/parameter_handler.h>
 #include <iostream>
 #include <sstream>
@@ -21,7 +21,7 @@ using dealii::ParameterHandler;
 namespace Patterns = dealii::Patterns;
 
 void declare(ParameterHandler& prm) {
-  const cosmic::coupling::RevStudyOptions d;
+  const cosmic::apps::RevStudyOptions d;
   prm.enter_subsection("Input");
   prm.declare_entry("Directory", "output/dem_biaxial", Patterns::Anything(),
                     "Output folder of a dem_biaxial run (response.csv, snapshots/).");
@@ -58,7 +58,7 @@ void declare(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
-void parse(ParameterHandler& prm, cosmic::coupling::RevStudyOptions& o) {
+void parse(ParameterHandler& prm, cosmic::apps::RevStudyOptions& o) {
   using cosmic::apps::InputError;
   prm.enter_subsection("Input");
   o.input_directory = prm.get("Directory");
@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
     }
     if (!file.empty())
       apps::read_parameter_file(prm, file);
-    coupling::RevStudyOptions o;
+    apps::RevStudyOptions o;
     parse(prm, o);
     if (!input.empty())
       o.input_directory = input;
@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
     if (threads > 0)
       o.threads = static_cast<int>(threads);
     const apps::FolderLock lock(o.output_directory, "rev_study");
-    coupling::run_rev_study(o);
+    apps::run_rev_study(o);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -16,11 +16,11 @@
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
 #include "options.h"
+#include "shear_band.h"
 
 #include <algorithm>
 #include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/rev_material_point.h>
-#include <cosmic/coupling/rev_output.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cstdio>
 #include <filesystem>
@@ -107,8 +107,8 @@ int main(int argc, char** argv) {
     const double radius = 0.5 * static_cast<double>(size) * d;
     const auto basis =
         coupling::select_basis_particles(ref.centre, ref.wall_position, 400, radius + 0.5 * d);
-    const auto band = coupling::pick_band_particles(ref.centre, basis, ref.rotation, snap.rotation,
-                                                    2 * d, radius);
+    const auto band =
+        apps::pick_band_particles(ref.centre, basis, ref.rotation, snap.rotation, 2 * d, radius);
     if (basis.empty())
       throw std::runtime_error("no grain lies " + std::to_string(radius + 0.5 * d) +
                                " m or more from every wall: the specimen is too small for REV_" +

@@ -1,10 +1,7 @@
-#include <algorithm>
-#include <cmath>
 #include <cosmic/coupling/rev_output.h>
 #include <cosmic/micro/atomic_file.h>
 #include <iomanip>
 #include <sstream>
-#include <stdexcept>
 
 namespace cosmic::coupling {
 
@@ -79,49 +76,6 @@ void write_rev_vtu(const std::string& path, const micro::ContactNetworkSnapshot&
   data_array(os, "UInt8", "types", 1, n, [](std::size_t, int) { return 1; }); // VTK_VERTEX
   os << "</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   micro::write_file_atomically(path, os.str());
-}
-
-BandParticles pick_band_particles(const std::vector<micro::Vec2>& x, const std::vector<int>& basis,
-                                  const std::vector<double>& from, const std::vector<double>& to,
-                                  double radius, double outside_radius, int inside_grain,
-                                  int outside_grain) {
-  if (basis.empty())
-    throw std::runtime_error("pick_band_particles: no basis particles");
-  if (from.size() != x.size() || to.size() != x.size())
-    throw std::runtime_error("pick_band_particles: rotations of another packing");
-  BandParticles b;
-  auto smoothed = [&](double rad) {
-    std::vector<double> m(basis.size(), 0.0);
-    const double r2 = rad * rad;
-    for (std::size_t k = 0; k < basis.size(); ++k) {
-      double sum = 0;
-      int n = 0;
-      for (std::size_t g = 0; g < x.size(); ++g)
-        if ((x[g] - x[basis[k]]).squaredNorm() <= r2) {
-          sum += std::abs(to[g] - from[g]);
-          ++n;
-        }
-      m[k] = n > 0 ? sum / n : 0.0;
-    }
-    return m;
-  };
-  b.measure = smoothed(radius);
-  const std::vector<double> wide = smoothed(std::max(radius, outside_radius));
-  b.inside =
-      static_cast<int>(std::max_element(b.measure.begin(), b.measure.end()) - b.measure.begin());
-  b.outside = static_cast<int>(std::min_element(wide.begin(), wide.end()) - wide.begin());
-  auto find = [&](int grain, const char* what) {
-    const auto it = std::find(basis.begin(), basis.end(), grain);
-    if (it == basis.end())
-      throw std::runtime_error(std::string("the ") + what + " grain " + std::to_string(grain) +
-                               " is not a basis particle (see basis_particles.csv)");
-    return static_cast<int>(it - basis.begin());
-  };
-  if (inside_grain >= 0)
-    b.inside = find(inside_grain, "inside");
-  if (outside_grain >= 0)
-    b.outside = find(outside_grain, "outside");
-  return b;
 }
 
 } // namespace cosmic::coupling

@@ -1,10 +1,11 @@
-# test_apps: the run driver of dem_biaxial, cosmic::dem_run (apps/dem); no deal.II, so it runs
-# in every configuration.
+# test_apps: the run drivers of the apps, cosmic::dem_run (apps/dem) and
+# cosmic::rev_study_driver (apps/rev); no deal.II, so they run in every configuration.
 add_executable(test_apps
   test_biaxial_run.cc
+  test_rev_study.cc
 )
-target_link_libraries(test_apps PRIVATE cosmic::dem_run cosmic::test_common GTest::gtest_main
-                      cosmic::warnings)
+target_link_libraries(test_apps PRIVATE cosmic::dem_run cosmic::rev_study_driver cosmic::test_common
+                      GTest::gtest_main cosmic::warnings)
 gtest_discover_tests(test_apps TEST_PREFIX apps. DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 
 # Whole-app tests (the executables read a .prm, so they need deal.II): bad input is refused
@@ -71,6 +72,23 @@ file(WRITE ${work}/lock.prm "subsection Specimen\n set Number of grains = 150\n 
 add_test(NAME app.dem_biaxial.fault.two_runs_one_folder_and_kill9_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/folder_lock.sh $<TARGET_FILE:dem_biaxial>
                  ${work}/lock.prm ${work}/out_lock)
+
+# rev_study: bad input named, non-zero exit.
+function(rev_bad_prm name text)
+  file(WRITE ${work}/rev_${name}.prm "${ARGN}\n")
+  add_test(NAME app.rev_study.refuses.${name}
+           COMMAND ${expect} "${text}" 1 $<TARGET_FILE:rev_study> ${work}/rev_${name}.prm
+           WORKING_DIRECTORY ${work})
+endfunction()
+rev_bad_prm(zero_size "Sizes" "subsection REV\n set Sizes = 5, 0\nend")
+rev_bad_prm(drop_fraction "Band/Stress drop fraction"
+            "subsection Band\n set Stress drop fraction = 2\nend")
+rev_bad_prm(basis_count "REV/Number of basis particles"
+            "subsection REV\n set Number of basis particles = 0\nend")
+rev_bad_prm(missing_input "response.csv"
+            "subsection Input\n set Directory = ${work}/no_such_run\nend\nsubsection Output\n set Directory = ${work}/rev_out_missing\nend")
+add_test(NAME app.rev_study.refuses.bad_option
+         COMMAND ${expect} "--threads" 1 $<TARGET_FILE:rev_study> --threads zero)
 
 # The REV study on the tiny run (three sizes, so that every figure of rev_figures.py is drawn:
 # tests/scripts).

@@ -29,24 +29,4 @@ void write_rev_vtu(const std::string& path, const micro::ContactNetworkSnapshot&
                    const std::vector<int>& basis, const RevResult* results, double time,
                    std::int64_t step);
 
-/// The basis particles inside and outside the first shear band (indices into the basis list),
-/// and the rotation measure used: at each basis particle the mean |theta_to - theta_from| of the
-/// grains whose reference centres lie within `radius` of it.
-struct BandParticles {
-  int inside = -1, outside = -1;
-  std::vector<double> measure; ///< per basis particle [rad]
-};
-
-/// Inside = largest measure. Outside = smallest mean |rotation change| over the larger
-/// `outside_radius` (e.g. that of the largest REV), so that the outside particle's REVs stay
-/// clear of the band. A grain id >= 0 in `inside_grain` /
-/// `outside_grain` overrides the choice (it must be a basis particle; std::runtime_error
-/// otherwise).
-BandParticles pick_band_particles(const std::vector<micro::Vec2>& reference_centre,
-                                  const std::vector<int>& basis,
-                                  const std::vector<double>& rotation_from,
-                                  const std::vector<double>& rotation_to, double radius,
-                                  double outside_radius, int inside_grain = -1,
-                                  int outside_grain = -1);
-
 } // namespace cosmic::coupling

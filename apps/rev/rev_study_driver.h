@@ -1,7 +1,8 @@
 #pragma once
-/// @file rev_study.h
-/// The REV study of the seed paper (section 6.3, Figs. 7-11) on the output folder of a biaxial
-/// run (micro/biaxial_run.h): REVs of several sizes around ~1500 basis particles, evaluated at
+/// @file rev_study_driver.h
+/// The study program of rev_study (library cosmic::rev_study_driver, no deal.II): the REV study
+/// of the seed paper (section 6.3, Figs. 7-11) on the output folder of a biaxial run
+/// (apps/dem/biaxial_run.h): REVs of several sizes around ~1500 basis particles, evaluated at
 /// every snapshot; CSV and ParaView output; one basis particle inside the first shear band and
 /// one outside; the macro link <T>_22 (REV average) against the platen T22.
 ///
@@ -10,15 +11,15 @@
 ///   rev_<n>.csv           one row per snapshot and basis particle for REV_n (long format)
 ///   rev_<n>.pvd, vtu/rev_<n>_NNNN.vtu   point data on the basis particles
 ///   band_particles.csv    the basis particles picked inside / outside the first band
+///   band_measure.csv      the rotation measure of every basis particle (shear_band.h)
 ///   macro_link.csv        per snapshot: platen T22, volume-weighted mean <T>_22 per size, ratio
 ///   summary.txt           mean member counts, band detection, timings
 
-#include <cstdint>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
-namespace cosmic::coupling {
+namespace cosmic::apps {
 
 struct RevStudyOptions {
   std::string input_directory;               ///< a biaxial output folder (response.csv, snapshots/)
@@ -41,12 +42,4 @@ struct RevStudyOptions {
 /// format version, corrupt, or of another run (run id or grain count differing from snapshot 0).
 void run_rev_study(const RevStudyOptions& options);
 
-/// Index of the peak of |T22| before the first drop below (1 - fraction) of the running peak,
-/// and the index where the drop is first seen; {-1, -1} if |T22| never drops that much.
-/// `t22` is in compression-negative convention.
-struct StressDrop {
-  int peak = -1, drop = -1;
-};
-StressDrop first_stress_drop(const std::vector<double>& t22, double fraction, int start = 0);
-
-} // namespace cosmic::coupling
+} // namespace cosmic::apps

@@ -1,10 +1,13 @@
+#include "rev_study_driver.h"
+
+#include "shear_band.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/homogenization.h>
 #include <cosmic/coupling/rev_output.h>
-#include <cosmic/coupling/rev_study.h>
 #include <cosmic/micro/atomic_file.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cosmic/micro/vtk_output.h>
@@ -15,9 +18,10 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace cosmic::coupling {
+namespace cosmic::apps {
 
 namespace fs = std::filesystem;
+using namespace coupling;
 
 namespace {
 
@@ -127,21 +131,6 @@ void prepare_output(const RevStudyOptions& o) {
 }
 
 } // namespace
-
-StressDrop first_stress_drop(const std::vector<double>& t22, double fraction, int start) {
-  StressDrop d;
-  int peak = -1;
-  for (int k = std::max(0, start); k < static_cast<int>(t22.size()); ++k) {
-    if (peak < 0 || std::abs(t22[k]) > std::abs(t22[peak]))
-      peak = k;
-    if (std::abs(t22[k]) < (1 - fraction) * std::abs(t22[peak])) {
-      d.peak = peak;
-      d.drop = k;
-      return d;
-    }
-  }
-  return d;
-}
 
 void run_rev_study(const RevStudyOptions& o) {
   std::ostream& log = o.log ? *o.log : std::cout;
@@ -329,4 +318,4 @@ void run_rev_study(const RevStudyOptions& o) {
   log << sum.str();
 }
 
-} // namespace cosmic::coupling
+} // namespace cosmic::apps

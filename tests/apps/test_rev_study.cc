@@ -4,9 +4,10 @@
 #include "common/expect_error.h"
 #include "common/relaxed_packing.h"
 #include "common/temp_dir.h"
+#include "rev_study_driver.h"
+#include "shear_band.h"
 
 #include <cosmic/coupling/rev_output.h>
-#include <cosmic/coupling/rev_study.h>
 #include <cosmic/micro/atomic_file.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <sstream>
 
 using namespace cosmic;
+using test::read_all;
 namespace fs = std::filesystem;
 
 namespace {
@@ -36,8 +38,8 @@ void make_run(const fs::path& dir) {
   micro::write_file_atomically((dir / "response.csv").string(), csv.str());
 }
 
-coupling::RevStudyOptions options(const test::TempDir& t) {
-  coupling::RevStudyOptions o;
+apps::RevStudyOptions options(const test::TempDir& t) {
+  apps::RevStudyOptions o;
   o.input_directory = t.file("run");
   o.output_directory = t.file("study");
   o.basis_count = 40;
@@ -47,32 +49,25 @@ coupling::RevStudyOptions options(const test::TempDir& t) {
   return o;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
 } // namespace
 
 TEST(RevStudy, RunsOnARunFolderAndRefusesToOverwrite) {
   test::TempDir t;
   make_run(t.path() / "run");
   const auto o = options(t);
-  coupling::run_rev_study(o);
+  apps::run_rev_study(o);
   for (const char* f :
        {"basis_particles.csv", "rev_3.csv", "rev_5.csv", "rev_5.pvd", "macro_link.csv",
         "band_particles.csv", "band_measure.csv", "summary.txt", "vtu/rev_5_0002.vtu"})
     EXPECT_TRUE(fs::exists(t.path() / "study" / f)) << f;
-  const std::string rev5 = slurp(t.path() / "study" / "rev_5.csv");
+  const std::string rev5 = read_all(t.path() / "study" / "rev_5.csv");
   EXPECT_EQ(rev5.rfind(coupling::rev_csv_header(), 0), 0u);
-  EXPECT_NE(slurp(t.path() / "study" / "summary.txt").find("REV_5 mean_members"),
+  EXPECT_NE(read_all(t.path() / "study" / "summary.txt").find("REV_5 mean_members"),
             std::string::npos);
-  test::expect_runtime_error([&] { coupling::run_rev_study(o); }, {"already holds files"});
+  test::expect_runtime_error([&] { apps::run_rev_study(o); }, {"already holds files"});
   auto again = o;
   again.overwrite = true;
-  EXPECT_NO_THROW(coupling::run_rev_study(again));
+  EXPECT_NO_THROW(apps::run_rev_study(again));
 }
 
 TEST(RevStudy, RefusesTruncatedSnapshot) {
@@ -80,7 +75,7 @@ TEST(RevStudy, RefusesTruncatedSnapshot) {
   make_run(t.path() / "run");
   const fs::path f = t.path() / "run" / "snapshots" / "snapshot_0001.bin";
   fs::resize_file(f, fs::file_size(f) - 100);
-  test::expect_runtime_error([&] { coupling::run_rev_study(options(t)); },
+  test::expect_runtime_error([&] { apps::run_rev_study(options(t)); },
                              {"snapshot_0001.bin", "truncated"});
 }
 
@@ -88,10 +83,10 @@ TEST(RevStudy, RefusesSnapshotOfAnotherFormatVersion) {
   test::TempDir t;
   make_run(t.path() / "run");
   const fs::path f = t.path() / "run" / "snapshots" / "snapshot_0002.bin";
-  std::string bytes = slurp(f);
+  std::string bytes = read_all(f);
   bytes[8] = 2; // format version field (little-endian uint32 at offset 8)
   micro::write_file_atomically(f.string(), bytes);
-  test::expect_runtime_error([&] { coupling::run_rev_study(options(t)); },
+  test::expect_runtime_error([&] { apps::run_rev_study(options(t)); },
                              {"snapshot_0002.bin", "version 2"});
 }
 
@@ -101,7 +96,7 @@ TEST(RevStudy, RefusesSnapshotOfAnotherRun) {
   micro::ContactNetworkSnapshot s = test::relaxed_packing().snapshot;
   s.run_id = 12345;
   micro::write_snapshot((t.path() / "run" / "snapshots" / "snapshot_0001.bin").string(), s);
-  test::expect_runtime_error([&] { coupling::run_rev_study(options(t)); },
+  test::expect_runtime_error([&] { apps::run_rev_study(options(t)); },
                              {"snapshot_0001.bin", "belongs to run"});
 }
 
@@ -109,32 +104,32 @@ TEST(RevStudy, RefusesAMissingReferenceSnapshotAndAnUnparseableResponse) {
   test::TempDir t;
   make_run(t.path() / "run");
   fs::remove(t.path() / "run" / "snapshots" / "snapshot_0000.bin");
-  test::expect_runtime_error([&] { coupling::run_rev_study(options(t)); },
+  test::expect_runtime_error([&] { apps::run_rev_study(options(t)); },
                              {"snapshot_0000.bin", "is missing", "snapshot_0001.bin"});
   test::TempDir u;
   make_run(u.path() / "run");
-  std::string csv = slurp(u.path() / "run" / "response.csv");
+  std::string csv = read_all(u.path() / "run" / "response.csv");
   csv.replace(csv.find(",-1e5,"), 6, ",-1eX5,");
   micro::write_file_atomically((u.path() / "run" / "response.csv").string(), csv);
-  test::expect_runtime_error([&] { coupling::run_rev_study(options(u)); },
+  test::expect_runtime_error([&] { apps::run_rev_study(options(u)); },
                              {"response.csv", "line 2", "field 6", "'-1eX5' is not a number"});
 }
 
 TEST(RevStudy, RefusesMissingInput) {
   test::TempDir t;
   auto o = options(t);
-  test::expect_runtime_error([&] { coupling::run_rev_study(o); }, {"response.csv"});
+  test::expect_runtime_error([&] { apps::run_rev_study(o); }, {"response.csv"});
   make_run(t.path() / "run");
   fs::remove_all(t.path() / "run" / "snapshots");
-  test::expect_runtime_error([&] { coupling::run_rev_study(o); }, {"no snapshots"});
+  test::expect_runtime_error([&] { apps::run_rev_study(o); }, {"no snapshots"});
 }
 
 TEST(RevStudy, FirstStressDrop) {
   const std::vector<double> t22 = {-100, -200, -280, -279, -275, -200, -150, -160};
-  const auto d = coupling::first_stress_drop(t22, 0.15);
+  const auto d = apps::first_stress_drop(t22, 0.15);
   EXPECT_EQ(d.peak, 2);
   EXPECT_EQ(d.drop, 5);
-  EXPECT_EQ(coupling::first_stress_drop({-1, -2, -3, -2.9}, 0.15).peak, -1);
+  EXPECT_EQ(apps::first_stress_drop({-1, -2, -3, -2.9}, 0.15).peak, -1);
 }
 
 TEST(RevStudy, BandParticlesFollowTheRotationAndCanBeOverridden) {
@@ -148,13 +143,12 @@ TEST(RevStudy, BandParticlesFollowTheRotationAndCanBeOverridden) {
     to.push_back(0.1 + (std::abs(k - 5) <= 1 ? 0.5 : 0.0) + (k == 12 ? 0.05 : 0.0));
   }
   const std::vector<int> basis = {1, 5, 10, 18};
-  const auto b = coupling::pick_band_particles(x, basis, from, to, 1.5, 3.0);
+  const auto b = apps::pick_band_particles(x, basis, from, to, 1.5, 3.0);
   EXPECT_EQ(basis[b.inside], 5);
   EXPECT_EQ(basis[b.outside], 18);
-  const auto u = coupling::pick_band_particles(x, basis, from, to, 1.5, 3.0, 10, 1);
+  const auto u = apps::pick_band_particles(x, basis, from, to, 1.5, 3.0, 10, 1);
   EXPECT_EQ(basis[u.inside], 10);
   EXPECT_EQ(basis[u.outside], 1);
-  test::expect_runtime_error(
-      [&] { coupling::pick_band_particles(x, basis, from, to, 1.5, 3.0, 7); },
-      {"not a basis particle"});
+  test::expect_runtime_error([&] { apps::pick_band_particles(x, basis, from, to, 1.5, 3.0, 7); },
+                             {"not a basis particle"});
 }
