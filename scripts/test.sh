@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds, and runs the whole ctest suite (the README's test command).
-# Then builds micro/ and coupling/ alone, without deal.II (COSMIC_WITH_DEALII=OFF, into
-# build-nodealii/), and runs their tests: the layering (no deal.II below the FE2 adapter) is
-# enforced by the build, not only by convention.
+# Then builds micro/, coupling/ and the apps' run drivers alone, without deal.II
+# (COSMIC_WITH_DEALII=OFF, into build-nodealii/), and runs their tests: the layering (no deal.II
+# below the FE2 adapter) is enforced by the build, not only by convention.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
