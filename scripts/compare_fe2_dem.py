@@ -3,6 +3,7 @@
 
 Usage: compare_fe2_dem.py FE2_DIR DEM_DIR [-o file.png] [--table file.md]
                           [--maps file.png] [--rev REV_DIR] [--maps-strain 0.03]
+                          [--also LABEL=DIR ...]
 
 Reads FE2_DIR/response.csv (fe2_biaxial) and DEM_DIR/response.csv (dem_biaxial); both have the
 columns eps11, eps22, eps_v, T11, T22 in SI units, compression negative. Draws
@@ -12,7 +13,8 @@ and prints (and writes with --table) a Markdown table: the secant stiffness at -
 (from the first row), the peak of -T22 and its strain, -T22 at 5 % and 10 % (where reached),
 and eps_v at 2 % and 5 %. Writes FE2_DIR/comparison.png unless -o is given. With --maps, also
 the maps of fe2_maps.py at -eps22 = maps-strain (DEM grain rotation beside FE2 phi, the REV
-study's REV_5 |<M>| from REV_DIR beside FE2 |m|).
+study's REV_5 |<M>| from REV_DIR beside FE2 |m|). --also draws further FE2 runs (e.g. another
+boundary constraint) into the curves, with their table columns.
 """
 
 import argparse
@@ -71,22 +73,37 @@ def main():
     ap.add_argument("--maps", help="also draw the maps (fe2_maps.py) into this PNG")
     ap.add_argument("--rev", help="a rev_study output folder of DEM_DIR, for the |<M>| map")
     ap.add_argument("--maps-strain", type=float, default=0.03)
+    ap.add_argument("--label", default="", help="the label of FE2_DIR's run (e.g. D)")
+    ap.add_argument("--also", action="append", default=[], metavar="LABEL=DIR",
+                    help="another FE2 run to draw and tabulate")
     a = ap.parse_args()
     fe2 = read_response(os.path.join(a.fe2, "response.csv"))
     dem = read_response(os.path.join(a.dem, "response.csv"))
-    sf, sd = summary(fe2), summary(dem)
+    runs = [(f"FE² {a.label}".strip(), fe2)]
+    for item in a.also:
+        label, sep, folder = item.partition("=")
+        if not sep:
+            ap.error(f"--also needs LABEL=DIR, got '{item}'")
+        runs.append((f"FE² {label}", read_response(os.path.join(folder, "response.csv"))))
+    sd = summary(dem)
     fmt = lambda v: "—" if v is None else f"{v:.3g}"  # noqa: E731
-    lines = ["| quantity | FE² | pure DEM | FE² / DEM |", "| --- | --- | --- | --- |"]
-    for key in sf:
-        ratio = None if sf[key] is None or not sd[key] else sf[key] / sd[key]
-        lines.append(f"| {key} | {fmt(sf[key])} | {fmt(sd[key])} | {fmt(ratio)} |")
+    head = " | ".join(f"{n} | {n} / DEM" for n, _ in runs)
+    lines = [f"| quantity | pure DEM | {head} |", "| --- | --- |" + " --- | --- |" * len(runs)]
+    sums = [summary(r) for _, r in runs]
+    for key in sd:
+        cells = []
+        for sf in sums:
+            ratio = None if sf[key] is None or not sd[key] else sf[key] / sd[key]
+            cells.append(f"{fmt(sf[key])} | {fmt(ratio)}")
+        lines.append(f"| {key} | {fmt(sd[key])} | " + " | ".join(cells) + " |")
     table = "\n".join(lines)
     print(table)
     if a.table:
         with open(a.table, "w") as f:
             f.write(table + "\n")
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
-    for r, label, style in ((dem, "pure DEM", "k-"), (fe2, "FE²", "C0-")):
+    curves = [(dem, "pure DEM", "k-")] + [(r, n, f"C{i}-") for i, (n, r) in enumerate(runs)]
+    for r, label, style in curves:
         s = -100 * r["eps22"]
         ax[0].plot(s, -r["T22"] / 1e3, style, lw=1.2, label=label)
         ax[1].plot(s, 100 * r["eps_v"], style, lw=1.2, label=label)

@@ -30,15 +30,17 @@ set_tests_properties(app.fe2_biaxial.small_response PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
 # Their ParaView output, read back: rigid platens and side walls, couple stress, 1 rank = 2.
+# (numpy: Debian's python3, tests/scripts/CMakeLists.txt; scripts/install-deps.sh installs it.)
 add_test(NAME app.fe2_biaxial.small_fields
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_fields.py
+         COMMAND ${COSMIC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_fields.py
                  ${work}/output/fe2_small ${work}/output/fe2_small_np2)
 set_tests_properties(app.fe2_biaxial.small_fields PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
-# The small run with the periodic REV constraint P (1 rank): confined first row, compressed
-# later rows (the 1-rank file is compared with itself).
-file(WRITE ${work}/periodic.prm "include ${small}\nsubsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n end\nend\nsubsection Output\n set Directory = output/fe2_small_periodic\nend\n")
+# The small run with the periodic REV constraint P, the inertial descent and quasi-static
+# states, as in fe2_biaxial_periodic.prm (1 rank): confined first row, compressed later rows
+# (the 1-rank file is compared with itself).
+file(WRITE ${work}/periodic.prm "include ${small}\nsubsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Relaxation = descent\n  set Quasi-static tolerance = 1e-4\n end\nend\nsubsection Output\n set Directory = output/fe2_small_periodic\nend\n")
 add_test(NAME app.fe2_biaxial.small_periodic
          COMMAND $<TARGET_FILE:fe2_biaxial> ${work}/periodic.prm --overwrite
          WORKING_DIRECTORY ${work})
@@ -66,6 +68,8 @@ fe2_bad_prm(dem_grains "DEM/Specimen/Number of grains"
             "subsection DEM\n subsection Specimen\n  set Number of grains = 0\n end\nend")
 fe2_bad_prm(periodic_dynamic "Material model/Dem rev/Boundary constraint"
             "subsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Solver = dynamic\n end\nend")
+fe2_bad_prm(quasi_static_tolerance "Material model/Dem rev/Quasi-static tolerance"
+            "subsection Material model\n subsection Dem rev\n  set Quasi-static tolerance = -1\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
 add_test(NAME app.fe2_biaxial.refuses.folder_as_parameter_file
          COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:fe2_biaxial> ${work})
