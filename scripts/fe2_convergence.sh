@@ -8,7 +8,8 @@
 #   COSMIC_MESHES     (default "4x8 8x16 16x32")  cells in x and y of the mesh series
 #   COSMIC_SIZES      (default "5 7 9")           REV sizes of the REV-size series
 #   COSMIC_SIZE_MESH  (default "4x8")             the mesh of the REV-size series
-#   COSMIC_STEPS      (default 40)                load steps of every run (--max-steps)
+#   COSMIC_STEPS      (default 41)                rows of every run: the confined state and
+#                                                 40 load steps, to -2 % (--max-steps)
 #   COSMIC_RANKS      (default 2)                 MPI ranks
 #   COSMIC_OUT        (default output/fe2_convergence)
 # Every run goes to COSMIC_OUT/mesh_<nx>x<ny> or COSMIC_OUT/rev_<n> with its own response.csv
@@ -19,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 prm=$(realpath "${1:-apps/fe2/fe2_biaxial.prm}")
 out=${COSMIC_OUT:-output/fe2_convergence}
-steps=${COSMIC_STEPS:-40}
+steps=${COSMIC_STEPS:-41}
 mkdir -p "$out"
 mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
@@ -43,19 +44,20 @@ subsection Output
   set Directory = $dir
 end
 EOF
-  local extra=()
+  local extra=() todo=$steps
   if [ -f "$dir/response.csv" ]; then
-    local done_steps
-    done_steps=$(($(wc -l <"$dir/response.csv") - 2))
+    local done_steps # rows: step 0 (the confined state) and the load steps after it
+    done_steps=$(($(wc -l <"$dir/response.csv") - 1))
     if [ "$done_steps" -ge "$steps" ]; then
       echo "== $1: done ($done_steps steps)"
       return 0
     fi
     extra=(--restart)
+    todo=$((steps - done_steps))
   fi
   echo "== $1: ${2}x${3} cells, REV_$4, $steps load steps"
   local status=0
-  OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$input" --max-steps "$steps" \
+  OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$input" --max-steps "$todo" \
     "${extra[@]}" || status=$?
   # 2: stopped after --max-steps, as asked.
   if [ "$status" != 0 ] && [ "$status" != 2 ]; then

@@ -18,7 +18,6 @@
 // parameters.prm (as used) and checkpoint.bin (fe2_checkpoint.h; every Output/Checkpoint
 // interval, at a stop and at the end), from which --restart continues on any rank count.
 #include "../dem/biaxial_parameters.h"
-#include "../macro/app_common.h"
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/constitutive_model.h"
 #include "cosmic/macro/cosserat_problem.h"
@@ -28,6 +27,7 @@
 #include "cosmic/macro/parameters.h"
 #include "fe2_checkpoint.h"
 #include "fe2_response.h"
+#include "mpi_app.h"
 #include "options.h"
 
 #include <chrono>

@@ -3,10 +3,10 @@
 //                                [amg_strong_threshold=0.7] [amg_aggressive_levels=1]
 // A unit square specimen (rough platens, confining pressure, compression) with Q2/Q1;
 // 150 cells per side give 204,003 DoFs. Prints one line of figures per run.
-#include "app_common.h"
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
+#include "mpi_app.h"
 
 #include <algorithm>
 #include <deal.II/base/mpi.h>

@@ -2,7 +2,6 @@
 //   mpirun -np N macro_biaxial [file.prm] [--overwrite]
 // Writes <Output/Directory>/stress_strain.csv (T22 from the platen reactions against eps22,
 // compression negative), biaxial.pvd + .pvtu/.vtu fields, and parameters.prm (as used).
-#include "app_common.h"
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/constitutive_model.h"
 #include "cosmic/macro/cosserat_problem.h"
@@ -10,6 +9,7 @@
 #include "cosmic/macro/load_stepping.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
+#include "mpi_app.h"
 #include "parameter_file.h"
 
 #include <deal.II/base/mpi.h>

@@ -3,11 +3,11 @@
 // Prints and writes <Output/Directory>/convergence.txt (deal.II ConvergenceTable). If the
 // minimum rates are > 0, exits non-zero when the observed rates on the finest pair of meshes
 // fall below them.
-#include "app_common.h"
 #include "cosmic/macro/convergence_study.h"
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/output_files.h"
 #include "cosmic/macro/parameters.h"
+#include "mpi_app.h"
 #include "parameter_file.h"
 
 #include <deal.II/base/mpi.h>

@@ -1,7 +1,7 @@
 #pragma once
-// Shared main() and command-line handling of the macro apps: `app [file.prm] [--overwrite]`.
-// Without a file, the app's default .prm is taken from the working directory if present,
-// else from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+// Shared main() and command-line handling of the MPI apps (macro_*, fe2_biaxial):
+// `app [file.prm] [--overwrite]`. Without a file, the app's default .prm is taken from the
+// working directory if present, else from the app's source folder (COSMIC_APP_DIR).
 #include "folder_lock.h"
 #include "options.h"
 #include "parameter_file.h"
@@ -17,13 +17,12 @@
 namespace cosmic::apps {
 
 /// `file` if given, else the app's default .prm from the working directory if present, else
-/// from the source folder of the apps (COSMIC_MACRO_APP_DIR).
+/// from the source folder of the apps (COSMIC_APP_DIR).
 inline std::string default_parameter_file(const std::string& file, const std::string& default_prm) {
   if (!file.empty())
     return file;
-  return std::filesystem::exists(default_prm)
-             ? default_prm
-             : std::string(COSMIC_MACRO_APP_DIR) + "/" + default_prm;
+  return std::filesystem::exists(default_prm) ? default_prm
+                                              : std::string(COSMIC_APP_DIR) + "/" + default_prm;
 }
 
 struct CommandLine {
