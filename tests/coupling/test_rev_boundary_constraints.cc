@@ -85,9 +85,10 @@ TEST(RevBoundaryReactions, PeriodicPairsCarryOppositeForcesAndMinimalOnesAreAffi
       periodic.boundary_particles() != 2 * static_cast<int>(periodic.periodic_pairs().size());
   for (const auto& [a, b] : periodic.periodic_pairs()) {
     EXPECT_LT((sp.reaction_force(a) + sp.reaction_force(b)).norm(), 1e-9 * scale);
-    if (held)
+    if (held) {
       EXPECT_LT(std::abs(sp.reaction_moment(a) + sp.reaction_moment(b)),
                 1e-9 * scale * p.mean_diameter);
+    }
     EXPECT_GT(sp.reaction_force(a).norm(), 1e-3 * scale); // the pairs do carry load
   }
 
@@ -126,7 +127,7 @@ TEST(RevBoundaryOrdering, PeriodicAndMinimalAreSofterThanAffineAtTheSourceState)
   const auto D = tangent(RevBoundary::affine), P = tangent(RevBoundary::periodic),
              T = tangent(RevBoundary::minimal);
   // Compression along 2, along 1, and the volumetric mode.
-  for (const Eigen::Matrix<double, 4, 1> e :
+  for (const Eigen::Matrix<double, 4, 1>& e :
        {Eigen::Matrix<double, 4, 1>(0, 0, 0, 1), Eigen::Matrix<double, 4, 1>(1, 0, 0, 0),
         Eigen::Matrix<double, 4, 1>(1, 0, 0, 1)}) {
     const double d = e.dot(D.topLeftCorner<4, 4>() * e), pp = e.dot(P.topLeftCorner<4, 4>() * e),
