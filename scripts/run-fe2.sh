@@ -41,7 +41,7 @@ out=$(sed -n '/^subsection Output/,/^end/s/^ *set Directory *= *//p' "$prm" | ta
 out=${out:-output/fe2_biaxial}
 /usr/bin/python3 scripts/compare_fe2_dem.py "$out" "$dem_out" -o "$out/comparison.png" \
   --table "$out/comparison.md" --maps "$out/maps.png" --rev "$rev_out" ||
-  { [ "$status" = 0 ] && status=1; }
+  { if [ "$status" = 0 ]; then status=1; fi; }
 echo "figures: $out/comparison.png, $out/maps.png; table: $out/comparison.md; ParaView: $out/fe2.pvd"
 # A run that stopped early (its converged steps are in response.csv) keeps its exit status.
 exit "$status"
