@@ -283,6 +283,7 @@ int run(int argc, char** argv) {
         if (sig != 0 || limit || due || info.state.load_factor >= 1.0)
           save(info.state);
         if (sig != 0 || (limit && info.state.load_factor < 1.0)) {
+          problem.print_timing_summary(); // every rank stops here: collective
           problem.pcout() << "Stopped at step " << info.step << "; checkpoint written to "
                           << checkpoint << "; continue with --restart\n";
           throw Stopped{sig != 0 ? 128 + sig : 2};
