@@ -1,6 +1,7 @@
 // The REV study on a small synthetic run folder: it runs and writes its files; bad snapshots
 // (truncated, another format version, another run) and an occupied output folder are refused
 // with clear messages; band particles and stress drops are found.
+#include "biaxial_run.h"
 #include "common/expect_error.h"
 #include "common/relaxed_packing.h"
 #include "common/temp_dir.h"
@@ -25,8 +26,7 @@ void make_run(const fs::path& dir) {
   fs::create_directories(dir / "snapshots");
   micro::ContactNetworkSnapshot s = test::relaxed_packing().snapshot;
   std::ostringstream csv;
-  csv << "step,time,eps11,eps22,eps_v,T11,T22,kinetic_energy,coordination,max_overlap_ratio,"
-         "unbalanced_force\n";
+  csv << apps::response_csv_header() << '\n'; // the columns of a dem_biaxial run
   for (int k = 0; k < 3; ++k) {
     s.step = 1000 + 100 * k;
     char name[64];
