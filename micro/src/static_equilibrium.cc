@@ -124,9 +124,9 @@ double StaticEquilibrium::largest_move(const Eigen::VectorXd& dz) const {
 
 double StaticEquilibrium::try_masters(const Eigen::VectorXd& zt, const Eigen::VectorXd& b,
                                       Eigen::VectorXd& qt, Eigen::VectorXd& rt,
-                                      StaticContactState& previous) {
+                                      StaticContactState& previous, bool jacobian) {
   qt = constraints_.expand(zt, b);
-  contacts_.evaluate(qt, true, previous);
+  contacts_.evaluate(qt, jacobian, previous);
   rt = constraints_.Z().transpose() * previous.resultant;
   std::swap(state_, previous); // measure() reads state_'s mean contact force
   const double mt = measure(rt);
@@ -287,17 +287,15 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
                                double tolerance) {
   Eigen::VectorXd z, rz;
   double meas = start(q, b, z, rz);
-  // Mass per master: its own scaled stiffness, floored at a fraction of the mean (rattlers).
-  const auto diagonal = [&]() {
-    assemble(0.0);
-    Eigen::VectorXd d(z.size());
-    for (Eigen::Index k = 0; k < z.size(); ++k)
-      d(k) = sparse_ ? Kr_sparse_.coeff(k, k) : Kr_(k, k);
-    const double mean = d.size() ? d.cwiseAbs().mean() : 1.0;
-    return d.cwiseMax(1e-2 * (mean > 0 ? mean : 1.0)).eval();
-  };
-  Eigen::VectorXd mass = diagonal(); // in scaled coordinates y = z / scale
-  const Eigen::VectorXd inv_sqrt_m = mass.cwiseSqrt().cwiseInverse();
+  // Mass per master: its own scaled stiffness, floored at a fraction of the mean (rattlers);
+  // in scaled coordinates y = z / scale.
+  assemble(0.0);
+  Eigen::VectorXd mass(z.size());
+  for (Eigen::Index k = 0; k < z.size(); ++k)
+    mass(k) = sparse_ ? Kr_sparse_.coeff(k, k) : Kr_(k, k);
+  const double mean_mass = mass.size() ? mass.cwiseAbs().mean() : 1.0;
+  const Eigen::VectorXd inv_sqrt_m =
+      mass.cwiseMax(1e-2 * (mean_mass > 0 ? mean_mass : 1.0)).cwiseSqrt().cwiseInverse();
   // In w = sqrt(m) y every dof has unit mass and frequency ~1: dt ~ 0.1..1.
   const double dt_max = 1.0, f_inc = 1.1, f_dec = 0.5, alpha0 = 0.1, f_alpha = 0.99;
   const int n_min = 5;
@@ -308,8 +306,8 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
     return scale_.cwiseProduct(r).cwiseProduct(inv_sqrt_m).eval();
   };
   Eigen::VectorXd F = force(rz);
-  StaticContactState trial;
-  Eigen::VectorXd qt;
+  StaticContactState previous;
+  Eigen::VectorXd qt, rt;
   int it = 0;
   for (; it < max_iterations && meas > tolerance; ++it) {
     const double P = F.dot(v);
@@ -328,30 +326,20 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
       positive = 0;
     }
     v += dt * F; // semi-implicit Euler, unit masses
-    Eigen::VectorXd dw = dt * v;
     // z = scale * y, y = w / sqrt(m): at most 0.05 length per dof and step.
-    Eigen::VectorXd dz = scale_.cwiseProduct(inv_sqrt_m.cwiseProduct(dw));
+    Eigen::VectorXd dz = scale_.cwiseProduct(inv_sqrt_m.cwiseProduct(dt * v));
     const double step = largest_move(dz);
     if (step > 0.05 * length_) {
       dz *= 0.05 * length_ / step;
       v *= 0.05 * length_ / step;
     }
     const Eigen::VectorXd zt = z + dz;
-    qt = constraints_.expand(zt, b);
-    contacts_.evaluate(qt, false, trial);
-    if (!(trial.max_overlap_ratio <= params_.max_overlap_ratio)) {
+    const double mt = try_masters(zt, b, qt, rt, previous, false);
+    if (!std::isfinite(mt)) { // an overlap past the blow-up limit: stop, shorter steps
+      std::swap(state_, previous);
       v.setZero();
       dt *= f_dec;
       positive = 0;
-      continue;
-    }
-    const Eigen::VectorXd rt = constraints_.Z().transpose() * trial.resultant;
-    std::swap(state_, trial);
-    const double mt = measure(rt);
-    if (!std::isfinite(mt)) {
-      std::swap(state_, trial);
-      v.setZero();
-      dt *= f_dec;
       continue;
     }
     z = zt;
@@ -360,7 +348,6 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
     meas = mt;
     F = force(rz);
   }
-  contacts_.evaluate(q, true, state_);
   return it;
 }
 

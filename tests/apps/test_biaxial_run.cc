@@ -27,6 +27,16 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+/// Options of a run into the fresh folder `name`, its progress into a sink nobody reads.
+BiaxialRunOptions quiet_options(const std::string& name, std::int64_t max_steps = -1) {
+  static std::ostringstream sink;
+  BiaxialRunOptions o;
+  o.log = &sink;
+  o.output_directory = fresh_dir(name).string();
+  o.max_steps = max_steps;
+  return o;
+}
+
 } // namespace
 
 TEST(BiaxialRun, RestartWritesTheSameResultsAsAnUninterruptedRun) {
@@ -82,12 +92,8 @@ TEST(BiaxialRun, RestartWritesTheSameResultsAsAnUninterruptedRun) {
 // spacing, which would mix two in one folder.
 TEST(BiaxialRun, CorruptCheckpointOrOtherOutputSpacingIsRefused) {
   BiaxialParameters p = small_biaxial(100);
-  BiaxialRunOptions o;
-  std::ostringstream quiet;
-  o.log = &quiet;
+  BiaxialRunOptions o = quiet_options("corrupt", 20);
   o.progress_interval = 1e9;
-  o.output_directory = fresh_dir("corrupt").string();
-  o.max_steps = 20;
   {
     BiaxialTest t(p);
     ASSERT_EQ(run_biaxial(t, o), RunStatus::stopped);
@@ -124,11 +130,7 @@ TEST(BiaxialRun, CorruptCheckpointOrOtherOutputSpacingIsRefused) {
 
 TEST(BiaxialRun, RefusesToOverwriteResults) {
   BiaxialParameters p = small_biaxial(100);
-  BiaxialRunOptions o;
-  std::ostringstream quiet;
-  o.log = &quiet;
-  o.output_directory = fresh_dir("refuse").string();
-  o.max_steps = 10;
+  BiaxialRunOptions o = quiet_options("refuse", 10);
   {
     BiaxialTest t(p);
     run_biaxial(t, o);
@@ -149,11 +151,7 @@ TEST(BiaxialRun, RefusesToOverwriteResults) {
 // parameters.prm of another run counts as holding results.
 TEST(BiaxialRun, OverwriteRemovesOnlyTheRunsOwnFiles) {
   BiaxialParameters p = small_biaxial(100);
-  BiaxialRunOptions o;
-  std::ostringstream quiet;
-  o.log = &quiet;
-  o.output_directory = fresh_dir("own_files").string();
-  o.max_steps = 10;
+  BiaxialRunOptions o = quiet_options("own_files", 10);
   const fs::path dir = o.output_directory;
   fs::create_directories(dir / "vtu");
   fs::create_directories(dir / "snapshots");

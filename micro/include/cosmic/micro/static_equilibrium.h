@@ -76,7 +76,8 @@ public:
   /// towards the force and stopped whenever it points against it. It needs forces only and
   /// follows a collapsing REV through its rearrangement as the damped dynamics do. Stops when
   /// the forces are within `tolerance` (the measure of solve()) or after `max_iterations`
-  /// force evaluations; returns the evaluations taken; q is the last iterate.
+  /// force evaluations; returns the evaluations taken; q is the last iterate, and state() its
+  /// contacts without their Jacobian blocks (solve() or linearize() from q evaluate them).
   int descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations, double tolerance);
 
   /// The stiffness at q (projected on the constraints for b) without iterating: the report's
@@ -107,7 +108,7 @@ private:
   /// previous one goes to `previous`, swap back to reject). Returns measure(rt), infinite if an
   /// overlap exceeds the limit or the measure is not finite.
   double try_masters(const Eigen::VectorXd& zt, const Eigen::VectorXd& b, Eigen::VectorXd& qt,
-                     Eigen::VectorXd& rt, StaticContactState& previous);
+                     Eigen::VectorXd& rt, StaticContactState& previous, bool jacobian = true);
   /// zero_modes, min_pivot_ratio and stable of the factorized state into `rep`.
   void assess(StaticSolverReport& rep) const;
   void assemble(double regularization); ///< K, Kr (regularized by mu), from state_
