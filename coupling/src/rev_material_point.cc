@@ -36,10 +36,6 @@ const char* to_string(RevSolvePath p) {
   return "?";
 }
 
-const char* to_string(RevRelaxation r) {
-  return r == RevRelaxation::descent ? "descent" : "continuation";
-}
-
 const char* to_string(RevBoundary b) {
   switch (b) {
   case RevBoundary::affine:

@@ -74,8 +74,6 @@ enum class RevRelaxation {
   descent,
 };
 
-const char* to_string(RevRelaxation r);
-
 /// Which path an evaluation took.
 enum class RevSolvePath {
   newton,           ///< static Newton from the predictor
