@@ -308,8 +308,9 @@ int run(int argc, char** argv) {
                  << std::setprecision(3) << 100 * row.eps22 << " %  T22 " << std::setprecision(1)
                  << row.T22 / 1e3 << " kPa  eps_v " << std::setprecision(3) << 100 * row.eps_v
                  << " %  Newton " << info.newton.iterations << "  cutbacks " << info.cutbacks
-                 << "  REV fallbacks " << row.rev_fallbacks << "  elapsed " << hms(elapsed)
-                 << "  left ~" << hms(left) << '\n';
+                 << "  REV fallbacks " << row.rev_fallbacks << "  quasi-static "
+                 << row.rev_quasi_static << "  elapsed " << hms(elapsed) << "  left ~" << hms(left)
+                 << '\n';
             problem.pcout() << line.str();
             after_step(info);
           },

@@ -6,6 +6,7 @@
 #include <deal.II/fe/fe_values_extractors.h>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace cosmic::macro {
 
@@ -14,7 +15,8 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,newton_iterations,cutbacks,"
          "line_search_cuts,residual,stalled,"
-         "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_dem_steps,rev_seconds,"
+         "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,rev_"
+         "seconds,"
          "rev_load_imbalance\n";
   newton_csv_ = "step,iteration,residual\n";
 }
@@ -43,6 +45,16 @@ double Fe2Response::mean_boundary_displacement(dealii::types::boundary_id id,
   return length > 0 ? sum / length : 0.0;
 }
 
+void Fe2Response::restore(std::string csv, std::string newton_csv) {
+  const auto header = [](const std::string& table) { return table.substr(0, table.find('\n')); };
+  if (header(csv) != header(csv_) || header(newton_csv) != header(newton_csv_))
+    throw std::runtime_error("the checkpoint's response table has the columns \"" + header(csv) +
+                             "\", this version writes \"" + header(csv_) +
+                             "\": restart it with the version that wrote it");
+  csv_ = std::move(csv);
+  newton_csv_ = std::move(newton_csv);
+}
+
 Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   const MPI_Comm comm = problem_.communicator();
   Fe2Row r;
@@ -64,6 +76,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     r.rev_evaluations = sum(t.evaluations - seen_.evaluations, comm);
     r.rev_newton_iterations = sum(t.newton_iterations - seen_.newton_iterations, comm);
     r.rev_fallbacks = sum(t.fallbacks - seen_.fallbacks, comm);
+    r.rev_quasi_static = sum(t.quasi_static - seen_.quasi_static, comm);
     r.rev_dem_steps = static_cast<long long>(
         sum(static_cast<double>(t.dem_steps - seen_.dem_steps), comm)); // exact below 2^53
     const double mine = t.seconds - seen_.seconds;
@@ -78,8 +91,8 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << ',' << info.cutbacks << ',' << info.newton.line_search_cuts << ',' << std::setprecision(6)
       << info.newton.final_residual << ',' << info.newton.stalled << std::setprecision(12) << ','
       << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
-      << r.rev_dem_steps << ',' << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance
-      << '\n';
+      << r.rev_quasi_static << ',' << r.rev_dem_steps << ',' << std::setprecision(6)
+      << r.rev_seconds << ',' << r.rev_imbalance << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

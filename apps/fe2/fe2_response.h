@@ -13,7 +13,8 @@ namespace cosmic::macro {
 
 struct Fe2Row {
   double eps11 = 0, eps22 = 0, eps_v = 0, T11 = 0, T22 = 0;
-  std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0;
+  std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0,
+              rev_quasi_static = 0;
   long long rev_dem_steps = 0;
   double rev_seconds = 0, rev_imbalance = 0; ///< max over ranks; max / mean over ranks
 };
@@ -28,11 +29,9 @@ public:
   const std::string& csv() const { return csv_; }
   /// newton.csv: |R_k| of every Newton iteration of every converged step.
   const std::string& newton_csv() const { return newton_csv_; }
-  /// Puts back the tables of a checkpointed run (restart).
-  void restore(std::string csv, std::string newton_csv) {
-    csv_ = std::move(csv);
-    newton_csv_ = std::move(newton_csv);
-  }
+  /// Puts back the tables of a checkpointed run (restart); refuses a table whose columns are
+  /// not this version's.
+  void restore(std::string csv, std::string newton_csv);
 
 private:
   /// Mean of displacement component c over boundary `id` (collective).

@@ -279,6 +279,8 @@ int main(int argc, char** argv) {
           seconds += p.seconds;
           evaluations += p.evaluations;
           if (p.failed) {
+            std::cerr << "  point " << (&p - paths.data()) << " (grain " << basis[&p - paths.data()]
+                      << "): " << p.failure << '\n';
             ++failed;
             if (first_failure.empty())
               first_failure = p.failure;

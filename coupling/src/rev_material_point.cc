@@ -66,6 +66,8 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.max_substeps >= 1, "max_substeps must be >= 1");
   check(params_.max_relaxation_iterations >= 1, "max_relaxation_iterations must be >= 1");
   check(params_.max_descent_iterations >= 1, "max_descent_iterations must be >= 1");
+  check(params_.descent_newton_interval >= 1, "descent_newton_interval must be >= 1");
+  check(params_.max_saddle_escapes >= 0, "max_saddle_escapes must be >= 0");
   check(params_.quasi_static_tolerance >= 0.0, "quasi_static_tolerance must be >= 0");
   check(params_.boundary == RevBoundary::affine || params_.solver == RevSolver::newton,
         std::string("boundary ") + to_string(params_.boundary) +
@@ -143,6 +145,9 @@ void RevMaterialPoint::build_constraints() {
   constraint_offsets_ = std::move(set.offsets);
   constraint_rates_ = std::move(set.rates);
   pairs_ = std::move(set.pairs);
+  micro::StaticContactState consolidated;
+  contacts_.evaluate(contacts_.configuration(committed_), false, consolidated);
+  reference_force_ = consolidated.mean_contact_force;
 }
 
 Eigen::VectorXd RevMaterialPoint::constraint_values(const CosseratKinematics& k) const {
@@ -346,14 +351,54 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   const auto try_relaxed = [&](Eigen::VectorXd& q) {
     const Eigen::VectorXd b = constraint_values(k);
     const double quasi = params_.quasi_static_tolerance;
-    if (params_.relaxation == RevRelaxation::descent)
-      response_.newton_iterations +=
-          solver->descend(q, b, params_.max_descent_iterations,
-                          quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance);
-    else
+    if (params_.relaxation == RevRelaxation::descent) {
+      // In chunks, each followed by an attempt of Newton from where the descent is: near a
+      // stable state Newton converges in a few iterations where the descent creeps along a
+      // soft valley; a saddle it may converge to is refused (unstable) and the descent goes on.
+      // A descent that comes to rest on a saddle (forces within the tolerance, the stiffness
+      // unstable) is moved off it along its unstable mode and goes on, up to twice.
+      const double tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
+      const double reference = quasi > 0 ? reference_force_ : 0.0;
+      for (int escape = 0;; ++escape) {
+        bool stable = false;
+        for (int left = params_.max_descent_iterations; left > 0;) {
+          const int chunk = std::min(left, params_.descent_newton_interval);
+          const int taken = solver->descend(q, b, chunk, tolerance, reference);
+          response_.newton_iterations += taken;
+          left -= taken;
+          if (taken < chunk || left == 0)
+            break;
+          Eigen::VectorXd polished = q;
+          const micro::StaticSolverReport attempt = solver->solve(polished, b);
+          response_.newton_iterations += attempt.iterations;
+          if (attempt.converged && attempt.stable) {
+            q = polished;
+            stable = true;
+            break;
+          }
+        }
+        if (stable || escape == params_.max_saddle_escapes)
+          break;
+        Eigen::VectorXd at = q;
+        const micro::StaticSolverReport rest = solver->linearize(at, b);
+        const bool at_rest = rest.residual_ratio <= std::max(quasi, params_.newton.tolerance);
+        if (!at_rest || rest.min_pivot_ratio >= -1e-5 || solver->spectral_stability() >= -1e-5 ||
+            !solver->leave_saddle(q, b, 1e-3 * mean_diameter_))
+          break;
+        ++response_.saddle_escapes;
+      }
+    } else {
       response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
+    }
     const Eigen::VectorXd relaxed = q;
     micro::StaticSolverReport rep = solver->solve(q, b);
+    // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
+    // a state the descent rests at is stable if the stiffness' eigenvalues are.
+    const auto spectrally_stable = [&] {
+      return params_.relaxation == RevRelaxation::descent && solver->spectral_stability() >= -1e-5;
+    };
+    if (rep.converged && !rep.stable && spectrally_stable())
+      rep.stable = true;
     bool quasi_static = false;
     if (!(rep.converged && rep.stable) && quasi > 0) {
       q = relaxed;
@@ -361,7 +406,15 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       rep = solver->linearize(q, b);
       rep.iterations = iterations;
       // Factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent).
-      quasi_static = rep.residual_ratio <= quasi && rep.min_pivot_ratio != 0.0;
+      // Against the larger of the current and the consolidated mean contact force: an REV
+      // that loosens (its contact forces fall) is held to the forces it carried.
+      const double mean = solver->state().mean_contact_force;
+      const double worst = rep.residual_ratio * mean;
+      // Stable to round-off: a saddle's tangent has negative stiffness, and the macro Newton's
+      // next correction through it asks strains of order 1 of the point and its neighbours.
+      quasi_static = (rep.residual_ratio <= quasi || worst <= quasi * reference_force_) &&
+                     rep.min_pivot_ratio != 0.0 &&
+                     (rep.min_pivot_ratio >= -1e-5 || spectrally_stable());
     }
     response_.newton_iterations += rep.iterations;
     response_.newton_residual = rep.residual_ratio;
@@ -382,6 +435,14 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
       try_newton(q, RevSolvePath::newton);
+      // A relaxed state of this increment (an earlier iteration of the macro Newton) moved to
+      // k: the REV has rearranged already, Newton follows it from there.
+      if (!at_newton_equilibrium && relaxed_valid_) {
+        q = relaxed_q_;
+        predict(q, relaxed_kinematics_, k);
+        try_newton(q, RevSolvePath::relaxed);
+        response_.reused_relaxed = at_newton_equilibrium;
+      }
       // P and T have no dynamics to fall back on: the increment in 2, 4, ... substeps.
       for (int n = 2; !at_newton_equilibrium && params_.boundary != RevBoundary::affine &&
                       n <= params_.max_substeps;
@@ -408,7 +469,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         }
         response_.substeps = n;
       }
-      response_.fallback = !at_newton_equilibrium;
+      response_.fallback = response_.reused_relaxed || !at_newton_equilibrium;
       if (!at_newton_equilibrium &&
           (params_.boundary != RevBoundary::affine || params_.relaxed_fallback)) {
         // Pseudo-transient continuation from the predictor: it follows the REV to a stable
@@ -441,6 +502,12 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   }
   if (at_newton_equilibrium)
     response_.unbalanced_force_ratio = trial_.diagnostics().unbalanced_force_ratio;
+  if (at_newton_equilibrium && response_.path == RevSolvePath::relaxed && params_.reuse_relaxed &&
+      params_.relaxation == RevRelaxation::descent) {
+    relaxed_q_ = contacts_.configuration(trial_);
+    relaxed_kinematics_ = k;
+    relaxed_valid_ = true;
+  }
   trial_kinematics_ = k;
   has_trial_ = true;
   response_.average = average(trial_);
@@ -472,10 +539,12 @@ void RevMaterialPoint::commit() {
   committed_ = trial_;
   committed_kinematics_ = trial_kinematics_;
   has_trial_ = false;
+  relaxed_valid_ = false;
 }
 
 void RevMaterialPoint::revert() {
   has_trial_ = false;
+  relaxed_valid_ = false;
   trial_ = committed_;
   trial_kinematics_ = committed_kinematics_;
 }

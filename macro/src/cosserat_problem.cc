@@ -424,7 +424,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
       return result;
     }
     // Backtracking on |R| from the second iteration on (the first carries the boundary values
-    // and is taken whole): halve the correction while it does not lower the residual.
+    // and is taken whole): halve the correction while it does not lower the residual or the
+    // model fails at it.
     base = solution_;
     double alpha = 1;
     for (unsigned int cut = 0;; ++cut) {
@@ -433,8 +434,16 @@ NewtonResult CosseratProblem::solve_step(double t) {
       solution_ghosted_ = solution_;
       if (k == 0 || newton_.line_search_steps == 0)
         break;
-      if (!evaluate_and_assemble(k + 1, zero_constraints_))
-        return result;
+      // A correction at which the model fails is halved like one that raises |R| (the macro
+      // tangent can be poor where REVs rearrange); only the last cut fails the step.
+      if (!evaluate_and_assemble(k + 1, zero_constraints_)) {
+        if (cut == newton_.line_search_steps)
+          return result;
+        result.failure.clear();
+        alpha *= 0.5;
+        ++result.line_search_cuts;
+        continue;
+      }
       assembled = true;
       const double r_new = residual_.l2_norm();
       if ((std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r) ||

@@ -42,7 +42,8 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "The iteration is declared divergent when |R_k| > this * |R_0| [-].");
   prm.declare_entry("Line search steps", "6", Patterns::Integer(0, 30),
                     "Halvings of a Newton correction (after the first iteration of a step) "
-                    "while it does not lower |R|; the smallest one is taken if none does. A "
+                    "while it does not lower |R| or the constitutive model fails at it; the "
+                    "smallest one is taken if none does (a failure there fails the step). A "
                     "response with kinks (contacts of an REV that open or close) otherwise "
                     "makes Newton cycle between two iterates. 0: full corrections [-].");
   prm.declare_entry("Stall residual", "0", Patterns::Double(0.0, 1e300),

@@ -1,4 +1,5 @@
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
@@ -248,6 +249,41 @@ StaticSolverReport StaticEquilibrium::linearize(Eigen::VectorXd& q, const Eigen:
   return rep;
 }
 
+double StaticEquilibrium::spectral_stability() const {
+  const Eigen::MatrixXd K = sparse_ ? Eigen::MatrixXd(Kr_sparse_) : Kr_;
+  if (K.size() == 0)
+    return 1.0;
+  const Eigen::EigenSolver<Eigen::MatrixXd> eig(K, false);
+  if (eig.info() != Eigen::Success)
+    return -1.0;
+  const Eigen::VectorXcd l = eig.eigenvalues();
+  const double largest = l.cwiseAbs().maxCoeff();
+  return largest > 0.0 ? l.real().minCoeff() / largest : 0.0;
+}
+
+bool StaticEquilibrium::leave_saddle(Eigen::VectorXd& q, const Eigen::VectorXd& b, double step) {
+  check(q.size() == contacts_.dofs(), "the configuration has the wrong size");
+  check(step > 0.0, "the step must be > 0");
+  Eigen::VectorXd z, rz;
+  start(q, b, z, rz);
+  assemble(0.0);
+  const Eigen::MatrixXd K = sparse_ ? Eigen::MatrixXd(Kr_sparse_) : Kr_;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (K + K.transpose()));
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) < 0.0))
+    return false;
+  // In scaled coordinates (rotations as lengths): the largest entry of the mode moves by step.
+  const Eigen::VectorXd mode = eig.eigenvectors().col(0);
+  const double largest = mode.cwiseAbs().maxCoeff();
+  if (!(largest > 0.0))
+    return false;
+  // Either sign leaves the saddle; the one along the present forces, so the first steps of a
+  // descent go on downhill.
+  const double sign = mode.dot(scale_.cwiseProduct(rz)) >= 0.0 ? 1.0 : -1.0;
+  z += scale_.cwiseProduct(mode) * (sign * step / largest);
+  q = constraints_.expand(z, b);
+  return true;
+}
+
 int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations) {
   Eigen::VectorXd z, rz, qt, rt;
   double meas = start(q, b, z, rz);
@@ -284,9 +320,15 @@ int StaticEquilibrium::relax(Eigen::VectorXd& q, const Eigen::VectorXd& b, int m
 }
 
 int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations,
-                               double tolerance) {
+                               double tolerance, double reference_force) {
   Eigen::VectorXd z, rz;
   double meas = start(q, b, z, rz);
+  // The measure is relative to the current mean contact force; a loosening assembly is done
+  // once its forces are small against the reference.
+  const auto done = [&](double m) {
+    const double mean = state_.mean_contact_force;
+    return m <= tolerance || (mean > 0.0 && m * mean <= tolerance * reference_force);
+  };
   // Mass per master: its own scaled stiffness, floored at a fraction of the mean (rattlers);
   // in scaled coordinates y = z / scale.
   assemble(0.0);
@@ -309,7 +351,7 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
   StaticContactState previous;
   Eigen::VectorXd qt, rt;
   int it = 0;
-  for (; it < max_iterations && meas > tolerance; ++it) {
+  for (; it < max_iterations && !done(meas); ++it) {
     const double P = F.dot(v);
     if (P > 0.0) {
       const double vn = v.norm(), fn = F.norm();

@@ -365,11 +365,15 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
   RevMaterialPoint exact(p.sample, r.basis, r.radius);
   const coupling::RevResult ref = exact.evaluate(k, true).average;
   // Newton's result refused (any grain motion is "too far"): the descent reaches the same
-  // equilibrium, and Newton polishes it.
+  // equilibrium, and Newton polishes it; Newton tried from the descent every 20 evaluations
+  // (it has no move limit there) ends it sooner at the same equilibrium.
   coupling::RevMaterialParameters forced;
   forced.max_grain_move = 1e-14;
   forced.relaxation = coupling::RevRelaxation::descent;
-  {
+  int iterations[2] = {0, 0};
+  for (const int interval : {forced.max_descent_iterations, 20}) {
+    SCOPED_TRACE(interval);
+    forced.descent_newton_interval = interval;
     RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
     const auto& x = point.evaluate(k, true);
     EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
@@ -377,7 +381,10 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
     EXPECT_TRUE(x.condensed_tangent);
     EXPECT_LT(x.newton_residual, 1e-9);
     EXPECT_LT(relative_difference(x.average, ref, p.mean_diameter), 1e-8);
+    iterations[interval == 20] = x.newton_iterations;
   }
+  EXPECT_LT(iterations[1], iterations[0]);
+  forced.descent_newton_interval = forced.max_descent_iterations; // the descent alone below
   // A Newton tolerance below round-off cannot be reached: Newton cannot polish the descent's
   // state. Without the quasi-static tolerance the REV has no equilibrium; with it, the
   // descent's state is taken (it stops at 1e-3 of the tolerance), with the condensed tangent of
@@ -405,6 +412,9 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
     point.commit();
   }
   forced.quasi_static_tolerance = -1;
+  EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);
+  forced.quasi_static_tolerance = 0;
+  forced.descent_newton_interval = 0;
   EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);
 }
 

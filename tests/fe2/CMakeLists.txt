@@ -70,6 +70,8 @@ fe2_bad_prm(periodic_dynamic "Material model/Dem rev/Boundary constraint"
             "subsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Solver = dynamic\n end\nend")
 fe2_bad_prm(quasi_static_tolerance "Material model/Dem rev/Quasi-static tolerance"
             "subsection Material model\n subsection Dem rev\n  set Quasi-static tolerance = -1\n end\nend")
+fe2_bad_prm(descent_newton_interval "Material model/Dem rev/Descent Newton interval"
+            "subsection Material model\n subsection Dem rev\n  set Descent Newton interval = 0\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
 add_test(NAME app.fe2_biaxial.refuses.folder_as_parameter_file
          COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:fe2_biaxial> ${work})

@@ -4,6 +4,7 @@
 // reaches equilibrium at which Sample's own forces balance, the constraint forces of ties and
 // mean-value equations have the form their multipliers dictate, the sensitivities equal
 // differences of solves, and bad constraints are refused.
+#include <algorithm>
 #include <cmath>
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/static_equilibrium.h>
@@ -285,6 +286,75 @@ TEST(StaticEquilibrium, DescentFromAFarStartReachesAStableEquilibrium) {
     EXPECT_LT((dq - dq2).norm(), 1e-8 * dq.norm());
     EXPECT_LT((dR - dR2).norm(), 1e-8 * dR.norm());
   }
+}
+
+/// The test assembly with every grain held, its held frame compressed by `strain`.
+struct CompressedFrame {
+  explicit CompressedFrame(double strain) : b(held_values(a, q0, strain)) {}
+  const Assembly& a = assembly();
+  StaticContacts c{a.sample};
+  DofConstraints k = hold_all(a);
+  Eigen::VectorXd q0 = c.configuration(a.sample);
+  Eigen::VectorXd b;
+};
+
+TEST(StaticEquilibrium, LeavesASaddleAlongItsUnstableModeAndTheDescentReachesAStableState) {
+  // At 1 % Newton from the affine predictor converges to a saddle of this packing. Moved off
+  // it by 1e-3 d along its unstable mode, the descent reaches a stable equilibrium. At a stable
+  // equilibrium there is no unstable mode: nothing moves.
+  const CompressedFrame f(-1e-2);
+  Eigen::VectorXd q = f.q0;
+  for (int g = 0; g < f.a.sample.size(); ++g)
+    q.segment<2>(3 * g) *= 1 - 1e-2; // the affine predictor
+  StaticEquilibrium solver(f.c, f.k, f.a.d);
+  const auto saddle = solver.solve(q, f.b);
+  ASSERT_TRUE(saddle.converged);
+  ASSERT_LT(saddle.min_pivot_ratio, -1e-3);
+  EXPECT_LT(solver.spectral_stability(), 0.0); // unstable by its eigenvalues too
+  const Eigen::VectorXd at_saddle = q;
+  const double step = 1e-3 * f.a.d;
+  ASSERT_TRUE(solver.leave_saddle(q, f.b, step));
+  EXPECT_LT(f.k.violation(q, f.b), 1e-15);
+  double moved = 0;
+  for (int g = 0; g < f.a.sample.size(); ++g)
+    moved = std::max({moved, (q.segment<2>(3 * g) - at_saddle.segment<2>(3 * g)).norm(),
+                      std::abs(q(3 * g + 2) - at_saddle(3 * g + 2)) * f.a.d});
+  EXPECT_GT(moved, 0.5 * step);
+  EXPECT_LE(moved, std::sqrt(2.0) * step * (1 + 1e-12));
+  solver.descend(q, f.b, 20000, 1e-6);
+  const auto rep = solver.solve(q, f.b);
+  ASSERT_TRUE(rep.converged && rep.stable) << rep.residual_ratio << " " << rep.min_pivot_ratio;
+  EXPECT_GT(solver.spectral_stability(), 0.0);
+  const Eigen::VectorXd stable = q;
+  EXPECT_FALSE(solver.leave_saddle(q, f.b, step));
+  EXPECT_LT((q - stable).cwiseAbs().maxCoeff(), 1e-12 * f.a.d);
+}
+
+TEST(StaticEquilibrium, DescentStopsAgainstTheLargerOfTheMeanAndTheReferenceForce) {
+  // With a reference force 100x the mean contact force, the descent stops as soon as the
+  // largest free force is within the tolerance of the reference: earlier than without it, and
+  // its forces are then above the tolerance relative to the mean, below it relative to the
+  // reference. A reference below the mean changes nothing.
+  const CompressedFrame f(-1e-2);
+  const double tolerance = 1e-6;
+  StaticEquilibrium plain(f.c, f.k, f.a.d);
+  Eigen::VectorXd q_plain = f.q0;
+  const int n_plain = plain.descend(q_plain, f.b, 20000, tolerance);
+  const double mean = plain.state().mean_contact_force;
+  ASSERT_GT(mean, 0.0);
+  StaticEquilibrium low(f.c, f.k, f.a.d);
+  Eigen::VectorXd q_low = f.q0;
+  EXPECT_EQ(low.descend(q_low, f.b, 20000, tolerance, 0.5 * mean), n_plain);
+  EXPECT_EQ((q_low - q_plain).cwiseAbs().maxCoeff(), 0.0);
+  StaticEquilibrium high(f.c, f.k, f.a.d);
+  Eigen::VectorXd q_high = f.q0;
+  const double reference = 100 * mean;
+  const int n_high = high.descend(q_high, f.b, 20000, tolerance, reference);
+  EXPECT_LT(n_high, n_plain);
+  const auto lin = high.linearize(q_high, f.b);
+  const double worst = lin.residual_ratio * high.state().mean_contact_force;
+  EXPECT_GT(lin.residual_ratio, tolerance);
+  EXPECT_LE(worst, tolerance * reference);
 }
 
 TEST(DofConstraints, RefusesDependentAndBadEquations) {

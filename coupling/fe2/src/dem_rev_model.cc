@@ -79,11 +79,17 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "FIRE, forces only: it follows a collapsing REV through its rearrangement).");
   prm.declare_entry("Max descent iterations", std::to_string(d.max_descent_iterations),
                     P::Integer(), "Relaxation = descent: force evaluations, >= 1.");
+  prm.declare_entry("Descent Newton interval", std::to_string(d.descent_newton_interval),
+                    P::Integer(),
+                    "Relaxation = descent: Newton is tried from the descent's state after every "
+                    "this many force evaluations, and a stable equilibrium ends the descent, "
+                    ">= 1.");
   prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
                     "A relaxed REV whose largest force on a free grain is at most this fraction "
-                    "of the mean contact force, and which Newton cannot polish to its tolerance, "
-                    "is accepted as it is (its stress is then off by about this fraction), >= 0; "
-                    "0: never.");
+                    "of the larger of its mean contact force and that of the consolidated state, "
+                    "and which Newton cannot polish to its tolerance, is accepted as it is (its "
+                    "stress is then off by about this fraction of the larger of its stress and "
+                    "the confinement), >= 0; 0: never.");
   prm.declare_entry("Threads", "1", P::Integer(),
                     "OpenMP threads per MPI rank for the REVs of the rank, >= 1.");
 }
@@ -116,6 +122,8 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
                                                     : coupling::RevRelaxation::continuation;
   r.max_descent_iterations = prm.get_integer("Max descent iterations");
   check(r.max_descent_iterations >= 1, "Max descent iterations", "must be >= 1");
+  r.descent_newton_interval = prm.get_integer("Descent Newton interval");
+  check(r.descent_newton_interval >= 1, "Descent Newton interval", "must be >= 1");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
@@ -231,8 +239,12 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     }
     if (!why.empty()) {
       std::ostringstream os;
+      const auto& c = points_[q].committed_kinematics();
       os << "REV at quadrature point " << q << " (" << in.position[q][0] << ", "
-         << in.position[q][1] << ") m, basis grain " << basis_[q] << ": " << why;
+         << in.position[q][1] << ") m, basis grain " << basis_[q] << ", gamma (11 12 21 22) "
+         << in.strain[q][0][0] << ' ' << in.strain[q][0][1] << ' ' << in.strain[q][1][0] << ' '
+         << in.strain[q][1][1] << " from " << c.strain(0, 0) << ' ' << c.strain(0, 1) << ' '
+         << c.strain(1, 0) << ' ' << c.strain(1, 1) << ": " << why;
 #pragma omp critical(dem_rev_failure)
       if (failure.empty())
         failure = os.str();
@@ -245,6 +257,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   for (const auto& r : responses_) {
     statistics_.newton_iterations += r.newton_iterations;
     statistics_.fallbacks += r.fallback;
+    statistics_.quasi_static += r.quasi_static;
     statistics_.dem_steps += r.steps;
   }
   statistics_.seconds =
@@ -253,6 +266,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   totals_.evaluations += statistics_.evaluations;
   totals_.newton_iterations += statistics_.newton_iterations;
   totals_.fallbacks += statistics_.fallbacks;
+  totals_.quasi_static += statistics_.quasi_static;
   totals_.dem_steps += statistics_.dem_steps;
   totals_.seconds += statistics_.seconds;
   totals_.max_point_seconds = std::max(totals_.max_point_seconds, slowest);

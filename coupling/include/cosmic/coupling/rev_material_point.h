@@ -138,10 +138,25 @@ struct RevMaterialParameters {
   /// Force evaluations of the descent, >= 1; it stops early at 1e-3 of quasi_static_tolerance
   /// (or at the Newton tolerance if that is 0).
   int max_descent_iterations = 20000;
-  /// A relaxed state whose residual (the measure of Newton's tolerance: largest |F|, |M|/l over
-  /// the free dofs over the mean contact force) is at most this, and which Newton cannot polish,
-  /// is accepted as it is, with the condensed tangent of that state. Its stress then differs
-  /// from an exact equilibrium's by about this fraction of the mean contact force's. 0: never.
+  /// The descent tries Newton from where it is after every this many force evaluations (a
+  /// stable state ends it), >= 1; >= max_descent_iterations: only at its end.
+  int descent_newton_interval = 2000;
+  /// Relaxation = descent: where Newton from the committed state fails, first try Newton from the
+  /// last relaxed trial state since the last commit or revert, moved affinely to the new kinematics
+  /// (the REV has already rearranged in an earlier macro iteration of the increment), before
+  /// the substeps and the relaxation. Deterministic: the macro iterations are.
+  bool reuse_relaxed = true;
+  /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
+  /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
+  /// mean diameters along its unstable mode (micro::StaticEquilibrium::leave_saddle) and
+  /// descends again, at most this many times, >= 0.
+  int max_saddle_escapes = 2;
+  /// A relaxed state whose residual (largest |F|, |M|/l over the free dofs) is at most this
+  /// fraction of the larger of its mean contact force and the consolidated state's, which is
+  /// stable to round-off (smallest pivot ratio >= -1e-5), and which Newton cannot polish, is
+  /// accepted as it is, with the condensed tangent of that state. Its
+  /// stress then differs from an exact equilibrium's by about this fraction of the stress the
+  /// REV carried when it was cut (docs/method.md 6.4). 0: never.
   double quasi_static_tolerance = 0;
   /// D: when Newton fails, try the continuation (and Newton without the move limit) before the
   /// dynamics, and again on the dynamics' end state if Newton cannot polish it.
@@ -176,6 +191,8 @@ struct RevMaterialResponse {
   double newton_residual = 0; ///< Newton's residual ratio at its end (docs/method.md section 6)
   bool condensed_tangent = false; ///< the tangent is the condensed one (else finite differences)
   int substeps = 1;               ///< P and T: the substeps Newton needed
+  bool reused_relaxed = false;    ///< Newton from the last relaxed state took it (reuse_relaxed)
+  int saddle_escapes = 0;         ///< descents moved off a saddle (max_saddle_escapes)
   /// The last static solve: converged, and the smallest / largest pivot of the symmetric part
   /// of its reduced stiffness (negative: unstable).
   bool newton_converged = false;
@@ -254,6 +271,11 @@ private:
   micro::Sample committed_, trial_;
   CosseratKinematics committed_kinematics_, trial_kinematics_;
   bool has_trial_ = false;
+  /// The last relaxed trial state since the last commit or revert, and its kinematics
+  /// (reuse_relaxed).
+  Eigen::VectorXd relaxed_q_;
+  CosseratKinematics relaxed_kinematics_;
+  bool relaxed_valid_ = false;
   std::vector<int> boundary_;      ///< REV-sample ids of the boundary particles
   std::vector<char> on_boundary_;  ///< per REV grain: is a boundary particle
   std::vector<Vec2> boundary_ref_; ///< their X^p: source centre relative to the basis grain
@@ -261,6 +283,7 @@ private:
   Vec2 origin_{0, 0};              ///< the basis grain's source centre (REV frame origin)
   double radius_ = 0;
   double mean_diameter_ = 0;
+  double reference_force_ = 0; ///< the mean contact force of the state the REV was cut in [N/m]
   RevMaterialResponse response_;
   // The static solver's view of the REV: contact law at rest, boundary constraints and their
   // derivatives d b / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2): b = offsets +

@@ -75,10 +75,12 @@ public:
   /// of their stiffness (each dof then has about the same frequency), with the velocity turned
   /// towards the force and stopped whenever it points against it. It needs forces only and
   /// follows a collapsing REV through its rearrangement as the damped dynamics do. Stops when
-  /// the forces are within `tolerance` (the measure of solve()) or after `max_iterations`
-  /// force evaluations; returns the evaluations taken; q is the last iterate, and state() its
+  /// the largest free force is within `tolerance` of max(mean contact force, `reference_force`)
+  /// (with reference_force = 0: the measure of solve()) or after `max_iterations` force
+  /// evaluations; returns the evaluations taken; q is the last iterate, and state() its
   /// contacts without their Jacobian blocks (solve() or linearize() from q evaluate them).
-  int descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations, double tolerance);
+  int descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int max_iterations, double tolerance,
+              double reference_force = 0.0);
 
   /// The stiffness at q (projected on the constraints for b) without iterating: the report's
   /// residual_ratio, stable and min_pivot_ratio are those of q, `converged` stays false, and
@@ -86,6 +88,21 @@ public:
   /// != 0 or stable). For a state that the descent left within a tolerance Newton cannot
   /// polish.
   StaticSolverReport linearize(Eigen::VectorXd& q, const Eigen::VectorXd& b);
+
+  /// After solve() or linearize(): the smallest real part over the largest modulus of the
+  /// eigenvalues of the scaled reduced stiffness at the last state. The contact law is not
+  /// conservative (its Jacobian is not symmetric), so the symmetric part's pivots (the report's
+  /// min_pivot_ratio) are a sufficient test of stability, not a necessary one: a state whose
+  /// symmetric part is indefinite but whose eigenvalues all have positive real parts is one the
+  /// descent returns to. Costs a dense eigenvalue decomposition.
+  double spectral_stability() const;
+
+  /// Off a saddle: moves the masters of q (projected on the constraints for b) by `step` [m;
+  /// a rotation counts as l theta] along the eigenvector of the most negative eigenvalue of the
+  /// symmetric part of the scaled reduced stiffness at q, the direction in which the state is
+  /// unstable, so that a descent from there leaves the saddle. Returns false (q projected,
+  /// not moved) if that stiffness has no negative eigenvalue.
+  bool leave_saddle(Eigen::VectorXd& q, const Eigen::VectorXd& b, double step);
 
   /// After a converged solve: for p columns of db/dparameters (m x p), dq (n x p) and the
   /// constraint forces' dR (n x p), from the factorization of the last state.

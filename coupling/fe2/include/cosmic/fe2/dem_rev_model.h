@@ -28,6 +28,7 @@ struct RevStatistics {
   std::size_t evaluations = 0;
   std::size_t newton_iterations = 0;
   std::size_t fallbacks = 0;    ///< Newton refused: damped dynamics
+  std::size_t quasi_static = 0; ///< accepted within the quasi-static tolerance
   std::int64_t dem_steps = 0;   ///< of the dynamics (fallbacks, or solver dynamic)
   double seconds = 0;           ///< wall time of the evaluation
   double max_point_seconds = 0; ///< the slowest point
