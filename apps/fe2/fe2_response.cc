@@ -15,9 +15,8 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,newton_iterations,cutbacks,"
          "line_search_cuts,residual,stalled,"
-         "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,rev_"
-         "seconds,"
-         "rev_load_imbalance\n";
+         "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
+         "rev_seconds,rev_load_imbalance\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 

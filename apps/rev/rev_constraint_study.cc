@@ -275,12 +275,12 @@ int main(int argc, char** argv) {
         double seconds = 0;
         long evaluations = 0, failed = 0;
         std::string first_failure;
-        for (const auto& p : paths) {
+        for (std::size_t i = 0; i < paths.size(); ++i) {
+          const PointPath& p = paths[i];
           seconds += p.seconds;
           evaluations += p.evaluations;
           if (p.failed) {
-            std::cerr << "  point " << (&p - paths.data()) << " (grain " << basis[&p - paths.data()]
-                      << "): " << p.failure << '\n';
+            std::cerr << "  point " << i << " (grain " << basis[i] << "): " << p.failure << '\n';
             ++failed;
             if (first_failure.empty())
               first_failure = p.failure;

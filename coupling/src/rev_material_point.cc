@@ -13,6 +13,10 @@ namespace cosmic::coupling {
 
 namespace {
 
+/// Smallest pivot ratio, or smallest real part of an eigenvalue over the largest modulus, that
+/// still counts as stable for a relaxed state: rattlers give +-1e-10 to 1e-8 (method.md 6.4).
+constexpr double stability_round_off = 1e-5;
+
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 void check(bool ok, const std::string& what) {
@@ -382,7 +386,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         Eigen::VectorXd at = q;
         const micro::StaticSolverReport rest = solver->linearize(at, b);
         const bool at_rest = rest.residual_ratio <= std::max(quasi, params_.newton.tolerance);
-        if (!at_rest || rest.min_pivot_ratio >= -1e-5 || solver->spectral_stability() >= -1e-5 ||
+        if (!at_rest || rest.min_pivot_ratio >= -stability_round_off ||
+            solver->spectral_stability() >= -stability_round_off ||
             !solver->leave_saddle(q, b, 1e-3 * mean_diameter_))
           break;
         ++response_.saddle_escapes;
@@ -395,7 +400,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
     // a state the descent rests at is stable if the stiffness' eigenvalues are.
     const auto spectrally_stable = [&] {
-      return params_.relaxation == RevRelaxation::descent && solver->spectral_stability() >= -1e-5;
+      return params_.relaxation == RevRelaxation::descent &&
+             solver->spectral_stability() >= -stability_round_off;
     };
     if (rep.converged && !rep.stable && spectrally_stable())
       rep.stable = true;
@@ -407,14 +413,12 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       rep.iterations = iterations;
       // Factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent).
       // Against the larger of the current and the consolidated mean contact force: an REV
-      // that loosens (its contact forces fall) is held to the forces it carried.
-      const double mean = solver->state().mean_contact_force;
-      const double worst = rep.residual_ratio * mean;
-      // Stable to round-off: a saddle's tangent has negative stiffness, and the macro Newton's
-      // next correction through it asks strains of order 1 of the point and its neighbours.
-      quasi_static = (rep.residual_ratio <= quasi || worst <= quasi * reference_force_) &&
+      // that loosens (its contact forces fall) is held to the forces it carried. Stable to
+      // round-off: a saddle's tangent has negative stiffness, and the macro Newton's next
+      // correction through it asks strains of order 1 of the point and its neighbours.
+      quasi_static = solver->within(rep.residual_ratio, quasi, reference_force_) &&
                      rep.min_pivot_ratio != 0.0 &&
-                     (rep.min_pivot_ratio >= -1e-5 || spectrally_stable());
+                     (rep.min_pivot_ratio >= -stability_round_off || spectrally_stable());
     }
     response_.newton_iterations += rep.iterations;
     response_.newton_residual = rep.residual_ratio;

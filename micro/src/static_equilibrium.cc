@@ -249,6 +249,13 @@ StaticSolverReport StaticEquilibrium::linearize(Eigen::VectorXd& q, const Eigen:
   return rep;
 }
 
+bool StaticEquilibrium::within(double measure, double tolerance, double reference_force) const {
+  // The measure is relative to the current mean contact force; a loosening assembly is judged
+  // against the reference.
+  const double mean = state_.mean_contact_force;
+  return measure <= tolerance || (mean > 0.0 && measure * mean <= tolerance * reference_force);
+}
+
 double StaticEquilibrium::spectral_stability() const {
   const Eigen::MatrixXd K = sparse_ ? Eigen::MatrixXd(Kr_sparse_) : Kr_;
   if (K.size() == 0)
@@ -323,12 +330,6 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
                                double tolerance, double reference_force) {
   Eigen::VectorXd z, rz;
   double meas = start(q, b, z, rz);
-  // The measure is relative to the current mean contact force; a loosening assembly is done
-  // once its forces are small against the reference.
-  const auto done = [&](double m) {
-    const double mean = state_.mean_contact_force;
-    return m <= tolerance || (mean > 0.0 && m * mean <= tolerance * reference_force);
-  };
   // Mass per master: its own scaled stiffness, floored at a fraction of the mean (rattlers);
   // in scaled coordinates y = z / scale.
   assemble(0.0);
@@ -351,7 +352,7 @@ int StaticEquilibrium::descend(Eigen::VectorXd& q, const Eigen::VectorXd& b, int
   StaticContactState previous;
   Eigen::VectorXd qt, rt;
   int it = 0;
-  for (; it < max_iterations && !done(meas); ++it) {
+  for (; it < max_iterations && !within(meas, tolerance, reference_force); ++it) {
     const double P = F.dot(v);
     if (P > 0.0) {
       const double vn = v.norm(), fn = F.norm();

@@ -89,6 +89,10 @@ public:
   /// polish.
   StaticSolverReport linearize(Eigen::VectorXd& q, const Eigen::VectorXd& b);
 
+  /// Whether a residual `measure` (the measure of solve(), relative to the last state's mean
+  /// contact force) is within `tolerance` of max(that mean, `reference_force`).
+  bool within(double measure, double tolerance, double reference_force) const;
+
   /// After solve() or linearize(): the smallest real part over the largest modulus of the
   /// eigenvalues of the scaled reduced stiffness at the last state. The contact law is not
   /// conservative (its Jacobian is not symmetric), so the symmetric part's pivots (the report's
