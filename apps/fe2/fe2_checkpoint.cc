@@ -179,7 +179,7 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
       throw std::runtime_error("it holds " + std::to_string(values.size()) +
                                " solution values, this mesh has " +
                                std::to_string(problem.n_dofs()) + " DoFs");
-    problem.set_nodal_values(values);
+    problem.set_nodal_values(values, record.path.load_factor);
     get(is, n_points, "REV count");
     for (std::uint64_t i = 0; i < n_points; ++i) {
       double x = 0, y = 0;

@@ -13,6 +13,7 @@ namespace cosmic::macro {
 
 struct Fe2Row {
   double eps11 = 0, eps22 = 0, eps_v = 0, T11 = 0, T22 = 0;
+  double viscous_rms = 0; ///< RMS over the specimen of the regularization's stress [Pa]
   std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0,
               rev_quasi_static = 0;
   long long rev_dem_steps = 0;

@@ -36,6 +36,8 @@ const char* to_string(RevSolvePath p) {
     return "dynamic+newton";
   case RevSolvePath::relaxed:
     return "relaxed+newton";
+  case RevSolvePath::committed:
+    return "committed";
   }
   return "?";
 }
@@ -434,7 +436,23 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     }
   };
   try {
-    if (params_.solver == RevSolver::newton) {
+    if (params_.solver == RevSolver::newton && committed_equilibrium_ &&
+        k.strain == committed_kinematics_.strain &&
+        k.curvature == committed_kinematics_.curvature) {
+      // The committed kinematics (the first iteration of every macro step asks them): the
+      // committed equilibrium answers them, as a second search could end at another state of
+      // a rearranging REV and fail where the last step succeeded.
+      Eigen::VectorXd q = contacts_.configuration(committed_);
+      const micro::StaticSolverReport rep = solver->linearize(q, constraint_values(k));
+      response_.newton_residual = rep.residual_ratio;
+      response_.zero_modes = rep.zero_modes;
+      response_.newton_converged = rep.converged;
+      response_.min_pivot_ratio = rep.min_pivot_ratio;
+      response_.quasi_static = committed_quasi_static_;
+      response_.path = RevSolvePath::committed;
+      response_.converged = true;
+      at_newton_equilibrium = true;
+    } else if (params_.solver == RevSolver::newton) {
       // Predictor: the committed state moved by the affine motion of the increment.
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
@@ -514,6 +532,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   }
   trial_kinematics_ = k;
   has_trial_ = true;
+  trial_equilibrium_ = at_newton_equilibrium;
+  trial_quasi_static_ = response_.quasi_static;
   response_.average = average(trial_);
   if (tangent && at_newton_equilibrium) {
     response_.tangent = condensed_tangent(*solver);
@@ -542,6 +562,8 @@ void RevMaterialPoint::commit() {
     throw std::logic_error("RevMaterialPoint::commit: no trial state (call evaluate first)");
   committed_ = trial_;
   committed_kinematics_ = trial_kinematics_;
+  committed_equilibrium_ = trial_equilibrium_;
+  committed_quasi_static_ = trial_quasi_static_;
   has_trial_ = false;
   relaxed_valid_ = false;
 }
@@ -551,6 +573,8 @@ void RevMaterialPoint::revert() {
   relaxed_valid_ = false;
   trial_ = committed_;
   trial_kinematics_ = committed_kinematics_;
+  trial_equilibrium_ = committed_equilibrium_;
+  trial_quasi_static_ = committed_quasi_static_;
 }
 
 } // namespace cosmic::coupling

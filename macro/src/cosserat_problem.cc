@@ -94,6 +94,8 @@ void CosseratProblem::setup() {
     }
   inputs_.resize(n_points);
   outputs_.resize(n_points);
+  committed_strain_.assign(n_points, Tensor<2, 2>());
+  committed_curvature_.assign(n_points, Tensor<1, 2>());
   FEValues<2> fe_values(mapping_, fe_, quadrature_, update_quadrature_points);
   for (const auto& cell : dof_handler_.active_cell_iterators())
     if (cell->is_locally_owned()) {
@@ -142,26 +144,31 @@ void CosseratProblem::make_increment_constraints() {
   increment_constraints_.close();
 }
 
-bool CosseratProblem::evaluate_model(std::string& failure) {
-  {
-    TimerOutput::Scope scope(timer_, "assembly");
-    FEValues<2> fe_values(mapping_, fe_, quadrature_, update_gradients | update_values);
-    std::vector<Tensor<2, 2>> grad_u(quadrature_.size());
-    std::vector<Tensor<1, 2>> grad_phi(quadrature_.size());
-    std::vector<double> phi(quadrature_.size());
-    for (const auto& cell : dof_handler_.active_cell_iterators())
-      if (cell->is_locally_owned()) {
-        fe_values.reinit(cell);
-        fe_values[displacement].get_function_gradients(solution_ghosted_, grad_u);
-        fe_values[rotation].get_function_values(solution_ghosted_, phi);
-        fe_values[rotation].get_function_gradients(solution_ghosted_, grad_phi);
-        const std::size_t p0 = first_point_[cell->active_cell_index()];
-        for (unsigned int q = 0; q < quadrature_.size(); ++q) {
-          inputs_.strain[p0 + q] = cosserat_strain(grad_u[q], phi[q]);
-          inputs_.curvature[p0 + q] = grad_phi[q];
-        }
+void CosseratProblem::interpolate_kinematics(std::vector<Tensor<2, 2>>& strain,
+                                             std::vector<Tensor<1, 2>>& curvature) {
+  TimerOutput::Scope scope(timer_, "assembly");
+  FEValues<2> fe_values(mapping_, fe_, quadrature_, update_gradients | update_values);
+  std::vector<Tensor<2, 2>> grad_u(quadrature_.size());
+  std::vector<Tensor<1, 2>> grad_phi(quadrature_.size());
+  std::vector<double> phi(quadrature_.size());
+  strain.resize(inputs_.size());
+  curvature.resize(inputs_.size());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    if (cell->is_locally_owned()) {
+      fe_values.reinit(cell);
+      fe_values[displacement].get_function_gradients(solution_ghosted_, grad_u);
+      fe_values[rotation].get_function_values(solution_ghosted_, phi);
+      fe_values[rotation].get_function_gradients(solution_ghosted_, grad_phi);
+      const std::size_t p0 = first_point_[cell->active_cell_index()];
+      for (unsigned int q = 0; q < quadrature_.size(); ++q) {
+        strain[p0 + q] = cosserat_strain(grad_u[q], phi[q]);
+        curvature[p0 + q] = grad_phi[q];
       }
-  }
+    }
+}
+
+bool CosseratProblem::evaluate_model(std::string& failure) {
+  interpolate_kinematics(inputs_.strain, inputs_.curvature);
   TimerOutput::Scope scope(timer_, "constitutive model");
   int local_failure = 0;
   try {
@@ -190,6 +197,11 @@ void CosseratProblem::assemble_system(bool with_matrix,
     tangent_ = 0;
   residual_ = 0;
   unconstrained_residual_ = 0;
+  viscous_integral_ = 0;
+  viscous_square_integral_ = 0;
+  assembled_area_ = 0;
+  const double eta = viscous_modulus_;
+  const double eta_l2 = eta * newton_.viscous_length * newton_.viscous_length;
 
   FEValues<2> fe_values(mapping_, fe_, quadrature_,
                         update_values | update_gradients | update_JxW_values |
@@ -237,8 +249,14 @@ void CosseratProblem::assemble_system(bool with_matrix,
           dkappa[i] = grad;
         }
       }
-      const Tensor<2, 2>& T = outputs_.stress[p0 + q];
-      const Tensor<1, 2>& m = outputs_.couple_stress[p0 + q];
+      // The model's stresses plus the viscous regularization of the step (zero without it).
+      const Tensor<2, 2> T_viscous = eta * (inputs_.strain[p0 + q] - committed_strain_[p0 + q]);
+      const Tensor<2, 2> T = outputs_.stress[p0 + q] + T_viscous;
+      const Tensor<1, 2> m = outputs_.couple_stress[p0 + q] +
+                             eta_l2 * (inputs_.curvature[p0 + q] - committed_curvature_[p0 + q]);
+      viscous_integral_ += T_viscous * JxW;
+      viscous_square_integral_ += T_viscous.norm_square() * JxW;
+      assembled_area_ += JxW;
       Tensor<1, 2> b;
       double c = 0;
       if (body)
@@ -265,6 +283,11 @@ void CosseratProblem::assemble_system(bool with_matrix,
         for (unsigned int a = 0; a < 2; ++a)
           M[j][a] = scalar_product(dm_dg[a], dgamma[j]) + dm_dk[a] * dkappa[j];
       }
+      if (eta > 0)
+        for (unsigned int j = 0; j < n_dofs; ++j) {
+          S[j] += eta * dgamma[j];
+          M[j] += eta_l2 * dkappa[j];
+        }
       for (unsigned int i = 0; i < n_dofs; ++i)
         for (unsigned int j = 0; j < n_dofs; ++j)
           cell_matrix(i, j) += (scalar_product(dgamma[i], S[j]) + dkappa[i] * M[j]) * JxW;
@@ -349,6 +372,10 @@ NewtonResult CosseratProblem::solve_step(double t) {
   solution_ = converged_solution_;
   solution_ghosted_ = solution_;
   make_increment_constraints();
+  // Rates of the viscous regularization are taken over this step's pseudo-time increment.
+  const double dt = (t - converged_load_) * scenario_.strain_per_load_factor();
+  viscous_modulus_ = newton_.viscosity > 0 && dt > 0 ? newton_.viscosity / dt : 0.0;
+  interpolate_kinematics(committed_strain_, committed_curvature_);
 
   NewtonResult result;
   double r0 = 0, last_correction = 0, step_change = 0;
@@ -462,6 +489,19 @@ NewtonResult CosseratProblem::solve_step(double t) {
 void CosseratProblem::accept_step() {
   model_.commit();
   converged_solution_ = solution_;
+  converged_load_ = current_load_;
+}
+
+CosseratProblem::ViscousStress CosseratProblem::viscous_stress() const {
+  const double area = Utilities::MPI::sum(assembled_area_, comm_);
+  ViscousStress v;
+  if (!(area > 0))
+    return v;
+  for (unsigned int i = 0; i < 2; ++i)
+    for (unsigned int j = 0; j < 2; ++j)
+      v.mean[i][j] = Utilities::MPI::sum(viscous_integral_[i][j], comm_) / area;
+  v.rms = std::sqrt(Utilities::MPI::sum(viscous_square_integral_, comm_) / area);
+  return v;
 }
 
 void CosseratProblem::reject_step() {

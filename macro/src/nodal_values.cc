@@ -46,7 +46,8 @@ std::vector<std::array<double, 4>> CosseratProblem::owned_nodal_values() const {
   return records;
 }
 
-void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>& records) {
+void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>& records,
+                                       double load_factor) {
   std::map<Key, double> value;
   for (const auto& r : records)
     value[key(r[0], r[1], static_cast<int>(r[2]))] = r[3];
@@ -67,6 +68,7 @@ void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>&
   converged_solution_.compress(VectorOperation::insert);
   solution_ = converged_solution_;
   solution_ghosted_ = solution_;
+  converged_load_ = load_factor;
 }
 
 } // namespace cosmic::macro

@@ -52,6 +52,17 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "response with jumps (an REV that rearranges between two nearby strains) "
                     "has a residual floor of the size of the jump, which no step size removes. "
                     "0: a stalled step is never accepted [N/m].");
+  prm.declare_entry("Viscosity", "0", Patterns::Double(0.0, 1e300),
+                    "Viscous regularization eta of the load step: the residual adds the stress "
+                    "eta (gamma - gamma_n) / dt and the couple stress eta l^2 (kappa - kappa_n) "
+                    "/ dt, gamma_n and kappa_n of the last accepted step, dt its increment of "
+                    "the pseudo-time t = load factor * final platen strain. Homogeneous "
+                    "compression at the platens' rate then adds eta to |T22|; the step's "
+                    "tangent gains eta / dt, which makes the step's problem well posed where "
+                    "the material softens. The mean viscous stress is reported. 0: none [Pa].");
+  prm.declare_entry("Viscous length", "0", Patterns::Double(0.0, 1e300),
+                    "Length l of the viscous couple stress eta l^2 dkappa/dt; 0: the curvature "
+                    "is not regularized [m].");
   prm.leave_subsection();
 }
 
@@ -65,6 +76,8 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   divergence_factor = prm.get_double("Divergence factor");
   line_search_steps = prm.get_integer("Line search steps");
   stall_residual = prm.get_double("Stall residual");
+  viscosity = prm.get_double("Viscosity");
+  viscous_length = prm.get_double("Viscous length");
   prm.leave_subsection();
 }
 

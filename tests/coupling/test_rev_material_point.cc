@@ -401,7 +401,7 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
   for (const double tolerance : {1e-3, 1e-5}) {
     forced.quasi_static_tolerance = tolerance;
     RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
-    const auto& x = point.evaluate(k, true);
+    const coupling::RevMaterialResponse x = point.evaluate(k, true);
     ASSERT_TRUE(x.converged) << tolerance;
     EXPECT_TRUE(x.quasi_static);
     EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
@@ -410,6 +410,25 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
     EXPECT_TRUE(x.tangent.allFinite());
     EXPECT_LT(relative_difference(x.average, ref, p.mean_diameter), 10 * tolerance);
     point.commit();
+    // Asked again at its committed kinematics (the first iteration of every macro step), the
+    // REV answers with the committed state and its tangent, with no second search (which, for
+    // a rearranging REV, can end elsewhere or fail), also after a save and a load.
+    std::stringstream saved;
+    point.save(saved);
+    RevMaterialPoint restored(p.sample, r.basis, r.radius, forced);
+    restored.load(saved);
+    for (RevMaterialPoint* q : {&point, &restored}) {
+      const auto& y = q->evaluate(k, true);
+      ASSERT_TRUE(y.converged);
+      EXPECT_EQ(y.path, coupling::RevSolvePath::committed);
+      EXPECT_TRUE(y.quasi_static);
+      EXPECT_FALSE(y.fallback);
+      EXPECT_EQ(y.newton_iterations, 0);
+      EXPECT_EQ(y.average.stress, x.average.stress);
+      EXPECT_EQ(y.average.couple_stress, x.average.couple_stress);
+      EXPECT_LE((y.tangent - x.tangent).norm(), 1e-9 * x.tangent.norm());
+      q->commit();
+    }
   }
   forced.quasi_static_tolerance = -1;
   EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);

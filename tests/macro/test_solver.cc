@@ -6,8 +6,11 @@
 #include "cosmic/macro/linear_cosserat.h"
 #include "cosmic/macro/load_stepping.h"
 
+#include <array>
 #include <cmath>
 #include <gtest/gtest.h>
+#include <memory>
+#include <vector>
 
 using namespace cosmic::macro;
 
@@ -200,4 +203,79 @@ TEST(MacroSolver, StalledStepIsAcceptedOnlyBelowTheStallResidual) {
   EXPECT_GE(stalled.iterations, 3u);
   EXPECT_LE(stalled.final_residual, 4 * floor);
   EXPECT_GT(stalled.final_residual, 0.5 * stalled.residuals[stalled.iterations - 2]);
+}
+
+// The viscous regularization adds eta (gamma - gamma_n) / dt to the stress, dt the step's
+// increment of the load factor times the final platen strain. Homogeneous compression without
+// confinement then obeys, in each step, T11 = (lambda + 2 mu) g11 + lambda g22 + c (g11 - g11_n)
+// = 0 and T22 = lambda g11 + (lambda + 2 mu) g22 + c (g22 - g22_n), c = eta / dt; at the
+// platens' rate the viscous T22 is -eta whatever the step. A problem restarted from the nodal
+// values and load factor of an accepted step continues the same path.
+TEST(MacroSolver, ViscousRegularizationAddsTheRateStressOfEachStep) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  const double eta = 0.05, eps_f = 0.01; // smooth_specimen: platen strain 0.02 / 2
+  NewtonParameters newton;
+  newton.viscosity = eta;
+  newton.viscous_length = 0.1;
+  const auto make = [&](BiaxialScenario& scenario, LinearCosserat& model) {
+    auto p = std::make_unique<CosseratProblem>(MPI_COMM_WORLD, scenario, model,
+                                               FiniteElementParameters{2, 1}, newton,
+                                               LinearSolverParameters{}, 0, false);
+    p->setup();
+    return p;
+  };
+  BiaxialScenario scenario(smooth_specimen());
+  LinearCosserat model(law);
+  auto problem = make(scenario, model);
+  const double a = law.lambda + 2 * law.mu;
+  double g11 = 0, g22 = 0, t_n = 0;
+  std::vector<std::array<double, 4>> halfway;
+  for (const double t : {0.25, 0.5, 0.625, 1.0}) { // unequal steps
+    const NewtonResult r = problem->solve_step(t);
+    ASSERT_TRUE(r.converged) << r.failure;
+    problem->accept_step();
+    const double c = eta / ((t - t_n) * eps_f);
+    const double g22_new = -eps_f * t;
+    const double g11_new = (c * g11 - law.lambda * g22_new) / (a + c);
+    const double T22 = law.lambda * g11_new + a * g22_new + c * (g22_new - g22);
+    EXPECT_NEAR(problem->boundary_reaction(BiaxialScenario::top, 1) / scenario.width(), T22,
+                1e-9 * std::abs(T22))
+        << "t = " << t;
+    const auto viscous = problem->viscous_stress();
+    EXPECT_NEAR(viscous.mean[1][1], -eta, 1e-9 * eta);
+    EXPECT_NEAR(viscous.mean[0][0], c * (g11_new - g11), 1e-9 * eta);
+    EXPECT_LT(std::abs(viscous.mean[0][1]) + std::abs(viscous.mean[1][0]), 1e-9 * eta);
+    EXPECT_NEAR(viscous.rms, viscous.mean.norm(), 1e-9 * eta); // homogeneous
+    g11 = g11_new;
+    g22 = g22_new;
+    t_n = t;
+    if (t == 0.5)
+      halfway = problem->owned_nodal_values();
+  }
+  const double uninterrupted = problem->boundary_reaction(BiaxialScenario::top, 1);
+
+  BiaxialScenario scenario2(smooth_specimen());
+  LinearCosserat model2(law);
+  auto restarted = make(scenario2, model2);
+  restarted->set_nodal_values(halfway, 0.5);
+  for (const double t : {0.625, 1.0}) {
+    ASSERT_TRUE(restarted->solve_step(t).converged);
+    restarted->accept_step();
+  }
+  EXPECT_NEAR(restarted->boundary_reaction(BiaxialScenario::top, 1), uninterrupted,
+              1e-9 * std::abs(uninterrupted));
+
+  // Without viscosity the same steps give the elastic state, T22 = E' eps22.
+  BiaxialScenario scenario3(smooth_specimen());
+  LinearCosserat model3(law);
+  newton.viscosity = 0;
+  auto elastic = make(scenario3, model3);
+  for (const double t : {0.25, 1.0}) {
+    ASSERT_TRUE(elastic->solve_step(t).converged);
+    elastic->accept_step();
+  }
+  const double E_prime = 4 * law.mu * (law.lambda + law.mu) / (law.lambda + 2 * law.mu);
+  EXPECT_NEAR(elastic->boundary_reaction(BiaxialScenario::top, 1) / scenario3.width(),
+              -E_prime * eps_f, 1e-9 * E_prime * eps_f);
+  EXPECT_EQ(elastic->viscous_stress().rms, 0.0);
 }

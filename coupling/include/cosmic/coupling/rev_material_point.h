@@ -80,6 +80,7 @@ enum class RevSolvePath {
   dynamic,          ///< damped dynamics (solver `dynamic`, or a fallback Newton could not polish)
   dynamic_polished, ///< fallback: damped dynamics, then Newton from their end state
   relaxed,          ///< fallback: pseudo-transient continuation, then Newton (no move limit)
+  committed,        ///< the committed equilibrium, asked at its own kinematics
 };
 
 const char* to_string(RevSolvePath p);
@@ -271,6 +272,11 @@ private:
   micro::Sample committed_, trial_;
   CosseratKinematics committed_kinematics_, trial_kinematics_;
   bool has_trial_ = false;
+  /// The trial (committed) state is an equilibrium the static solver accepted (Newton-converged
+  /// and stable, or quasi-static), and which: evaluate() at the committed kinematics returns
+  /// the committed state itself (saved with it).
+  bool trial_equilibrium_ = false, committed_equilibrium_ = false;
+  bool trial_quasi_static_ = false, committed_quasi_static_ = false;
   /// The last relaxed trial state since the last commit or revert, and its kinematics
   /// (reuse_relaxed).
   Eigen::VectorXd relaxed_q_;

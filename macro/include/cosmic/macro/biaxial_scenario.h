@@ -21,6 +21,7 @@
  */
 #include "cosmic/macro/scenario.h"
 
+#include <cmath>
 #include <deal.II/base/parameter_handler.h>
 #include <string>
 
@@ -60,6 +61,11 @@ public:
   void boundary_load(dealii::types::boundary_id id, const dealii::Point<2>& x,
                      const dealii::Tensor<1, 2>& normal, double t, dealii::Tensor<1, 2>& traction,
                      double& couple_traction) const override;
+  /// The final platen strain |platen displacement| / height (after create_mesh).
+  double strain_per_load_factor() const override {
+    return height_ > 0 && p_.platen_displacement != 0 ? std::abs(p_.platen_displacement) / height_
+                                                      : 1.0;
+  }
 
   /// Specimen size, known after create_mesh (from the mesh's bounding box).
   double width() const { return width_; }

@@ -88,9 +88,20 @@ public:
   /// The converged solution at the locally owned DoFs as {x, y, component, value} records
   /// (x, y: the DoF's support point): independent of the partition, for checkpoints.
   std::vector<std::array<double, 4>> owned_nodal_values() const;
-  /// Makes `records` (of every DoF, written on any number of ranks) the converged solution.
+  /// Makes `records` (of every DoF, written on any number of ranks) the converged solution, at
+  /// load factor @p load_factor (the start of the next step's rates).
   /// Throws std::runtime_error naming the DoF if a locally owned one has no record.
-  void set_nodal_values(const std::vector<std::array<double, 4>>& records);
+  void set_nodal_values(const std::vector<std::array<double, 4>>& records, double load_factor);
+
+  /// The viscous regularization's stress T_v (NewtonParameters::viscosity) at the last
+  /// assembly: its volume average (fixed by the boundary's motion: -eta e2 x e2 for the platens'
+  /// compression) and its root mean square sqrt(<|T_v|^2>), which grows where the deformation
+  /// concentrates [Pa]; zero without it. Collective.
+  struct ViscousStress {
+    dealii::Tensor<2, 2> mean;
+    double rms = 0;
+  };
+  ViscousStress viscous_stress() const;
 
   const dealii::DoFHandler<2>& dof_handler() const { return dof_handler_; }
   const dealii::parallel::distributed::Triangulation<2>& triangulation() const { return tria_; }
@@ -118,6 +129,9 @@ public:
 private:
   void make_constraints(double t);
   void make_increment_constraints();
+  /// gamma and kappa of solution_ghosted_ at every locally owned quadrature point.
+  void interpolate_kinematics(std::vector<dealii::Tensor<2, 2>>& strain,
+                              std::vector<dealii::Tensor<1, 2>>& curvature);
   bool evaluate_model(std::string& failure);
   void assemble_system(bool with_matrix, const dealii::AffineConstraints<double>& constraints);
   unsigned int solve_linear_system(const dealii::AffineConstraints<double>& constraints);
@@ -153,8 +167,17 @@ private:
   dealii::PETScWrappers::MPI::Vector converged_solution_; ///< owned, last accepted
   dealii::PETScWrappers::MPI::Vector increment_;          ///< owned
 
-  double current_load_ = 0;              ///< load factor of the step being solved
-  std::vector<std::size_t> first_point_; ///< by active cell index
+  double current_load_ = 0;   ///< load factor of the step being solved
+  double converged_load_ = 0; ///< load factor of the last accepted step
+  /// Viscous regularization of the step being solved: stress eta/dt (gamma - gamma_n), couple
+  /// stress eta l^2/dt (kappa - kappa_n), with the kinematics of the last accepted step.
+  double viscous_modulus_ = 0; ///< eta / dt [Pa]
+  std::vector<dealii::Tensor<2, 2>> committed_strain_;
+  std::vector<dealii::Tensor<1, 2>> committed_curvature_;
+  dealii::Tensor<2, 2> viscous_integral_; ///< of the last assembly, this rank [N]
+  double viscous_square_integral_ = 0;    ///< of |T_v|^2, this rank
+  double assembled_area_ = 0;             ///< this rank [m^2]
+  std::vector<std::size_t> first_point_;  ///< by active cell index
   ConstitutiveInputs inputs_;
   ConstitutiveOutputs outputs_;
   mutable dealii::TimerOutput timer_;

@@ -28,6 +28,10 @@ struct NewtonParameters {
   double divergence_factor = 1e4;     ///< |R_k| > this |R_0| means divergence
   unsigned int line_search_steps = 6; ///< halvings of a correction that raises |R| (0: none)
   double stall_residual = 0;          ///< a stalled iteration with |R_k| <= this is accepted
+  /// Viscous regularization of the step (docs/macro.md): T += eta dgamma/dt,
+  /// m += eta l^2 dkappa/dt over the step, t = load factor times the scenario's strain scale.
+  double viscosity = 0;      ///< eta [Pa]; 0: none
+  double viscous_length = 0; ///< l [m]
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
 };

@@ -50,6 +50,12 @@ public:
     couple_traction = 0;
   }
 
+  /// Strain per unit load factor that sets the time of rate terms (the Newton step's viscous
+  /// regularization, docs/macro.md): a rate is d/dt over t = load factor times this. 1 by
+  /// default; the biaxial specimen gives its final platen strain, so that a viscosity eta adds
+  /// eta to the stress of homogeneous compression at the platens' rate.
+  virtual double strain_per_load_factor() const { return 1.0; }
+
   virtual bool has_body_load() const { return false; }
   /// Body force b and body couple c at x, load factor t.
   virtual void body_load(const dealii::Point<2>& /*x*/, double /*t*/, dealii::Tensor<1, 2>& b,
