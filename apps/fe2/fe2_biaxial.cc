@@ -1,6 +1,7 @@
 // fe2_biaxial: the biaxial specimen as a Cosserat continuum whose material law at every
 // quadrature point is an REV of the DEM specimen (FE2, docs/fe2.md).
-//   mpirun -np N fe2_biaxial [file.prm] [--overwrite] [--restart] [--max-steps N]
+//   mpirun -np N fe2_biaxial [file.prm] [--overwrite] [--restart [--change-controls]]
+//                            [--max-steps N]
 //
 // Exit status: 0 finished, 1 bad input or error, 2 stopped with a checkpoint (--max-steps),
 // 128 + signal when stopped by SIGINT, SIGTERM or SIGUSR1 (checkpoint written at the end of the
@@ -120,17 +121,22 @@ int run(int argc, char** argv) {
   const MPI_Comm comm = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   std::string file;
-  bool overwrite = false, restart = false, print = false;
+  bool overwrite = false, restart = false, change_controls = false, print = false;
   long max_steps = -1;
   apps::Options options("fe2_biaxial");
   options.positional("file.prm", &file, "parameter file (default: fe2_biaxial.prm)")
       .flag("--overwrite", &overwrite, "write into a folder that holds results")
       .flag("--restart", &restart, "continue from <Output/Directory>/checkpoint.bin")
+      .flag("--change-controls", &change_controls,
+            "with --restart: allow other solver controls (Newton, Load stepping, Linear solver, "
+            "the REV solver's) than the checkpointed run's; they are listed")
       .integer("--max-steps", &max_steps, 1,
                "stop with a checkpoint after N load steps of this run (exit status 2)")
       .flag("--print-parameters", &print, "print the documented parameters and exit");
   if (!options.parse(argc, argv))
     return 0;
+  if (change_controls && !restart)
+    throw apps::UsageError("--change-controls is an option of --restart\n" + options.usage());
   dealii::ParameterHandler prm;
   declare(prm);
   if (print) {
@@ -224,7 +230,8 @@ int run(int argc, char** argv) {
       const auto lock = apps::lock_output_folder(output.directory, "fe2_biaxial", comm);
       Fe2RunRecord resumed;
       if (restart)
-        resumed = read_fe2_checkpoint(checkpoint, short_prm.str(), problem, rev_model);
+        resumed =
+            read_fe2_checkpoint(checkpoint, short_prm.str(), problem, rev_model, change_controls);
       else
         prepare_output_directory(output.directory, output.overwrite, comm,
                                  {"(response|newton)\\.csv", "parameters\\.prm", "checkpoint\\.bin",
@@ -255,6 +262,8 @@ int run(int argc, char** argv) {
         fields.restore(resumed.pvd);
         problem.pcout() << "Restarted from " << checkpoint << " at step " << resumed.path.step
                         << " (load factor " << resumed.path.load_factor << ")\n";
+        for (const std::string& change : resumed.changed_controls)
+          problem.pcout() << "  changed solver control: " << change << '\n';
       }
       // SIGUSR1 too: mpirun forwards it to every rank without killing the job (on SIGINT and
       // SIGTERM it kills the ranks after odls_base_sigkill_timeout seconds, 1 by default).
@@ -301,8 +310,9 @@ int run(int argc, char** argv) {
               fields.write(problem, info.step, info.load_factor);
             const double elapsed =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const double left =
-                info.load_factor > 0 ? elapsed * (1 - info.load_factor) / info.load_factor : 0;
+            // Extrapolated from this process' own progress (a restart starts at its load factor).
+            const double done = info.load_factor - (restart ? resumed.path.load_factor : 0.0);
+            const double left = done > 0 ? elapsed * (1 - info.load_factor) / done : 0;
             std::ostringstream line;
             line << "step " << std::setw(4) << info.step << "  eps22 " << std::fixed
                  << std::setprecision(3) << 100 * row.eps22 << " %  T22 " << std::setprecision(1)

@@ -80,22 +80,47 @@ std::map<std::string, std::string> entries(const std::string& prm) {
   return e;
 }
 
-/// The first entry that differs between the checkpointed run and this one ("" if none).
-/// Threads per rank do not change the results and may differ.
-std::string first_difference(const std::string& was, const std::string& now) {
+/// Entries that set how the problem is solved, not which problem: the Newton, load-stepping
+/// and linear-solver controls, the output entries, and the REV solver's controls (all of
+/// `Material model/Dem rev` but the REV's size, boundary constraint and stress definition).
+bool is_solver_control(const std::string& name) {
+  for (const char* prefix : {"Newton/", "Load stepping/", "Linear solver/", "Output/"})
+    if (name.rfind(prefix, 0) == 0)
+      return true;
+  const std::string rev = "Material model/Dem rev/";
+  if (name.rfind(rev, 0) != 0)
+    return false;
+  const std::string entry = name.substr(rev.size());
+  return entry != "REV size" && entry != "Boundary constraint" && entry != "Stress definition";
+}
+
+/// The entries that differ between the checkpointed run and this one, as "'name' was A in the
+/// checkpointed run, is B now". Threads per rank do not change the results and may differ.
+/// Throws std::runtime_error with the first difference that is not allowed: any, unless
+/// `allow_controls`, then any that is not a solver control.
+std::vector<std::string> differences(const std::string& was, const std::string& now,
+                                     bool allow_controls) {
   const auto a = entries(was), b = entries(now);
+  std::vector<std::string> found;
+  const auto note = [&](const std::string& name, const std::string& old, const std::string& is) {
+    const std::string d =
+        "'" + name + "' was " + old + " in the checkpointed run, is " + is + " now";
+    if (!allow_controls || !is_solver_control(name))
+      throw std::runtime_error(d + (allow_controls ? " (not a solver control)" : ""));
+    found.push_back(d);
+  };
   for (const auto& [name, value] : b) {
     if (name.size() >= 7 && name.compare(name.size() - 7, 7, "Threads") == 0)
       continue;
     const auto it = a.find(name);
     const std::string old = it == a.end() ? "(not set)" : it->second;
     if (old != value)
-      return "'" + name + "' was " + old + " in the checkpointed run, is " + value + " now";
+      note(name, old, value);
   }
   for (const auto& [name, value] : a)
     if (!b.count(name))
-      return "'" + name + "' was " + value + " in the checkpointed run, is not set now";
-  return "";
+      note(name, value, "not set");
+  return found;
 }
 
 } // namespace
@@ -143,7 +168,8 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
 }
 
 Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& parameters,
-                                 CosseratProblem& problem, fe2::DemRevModel* revs) {
+                                 CosseratProblem& problem, fe2::DemRevModel* revs,
+                                 bool allow_control_changes) {
   const MPI_Comm comm = problem.communicator();
   Fe2RunRecord record;
   // Every rank reads and checks the file; a refusal is the same on every rank.
@@ -157,9 +183,7 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
   std::uint64_t n_points = 0;
   try {
     record.parameters = get_text(is, "parameters");
-    const std::string diff = first_difference(record.parameters, parameters);
-    if (!diff.empty())
-      throw std::runtime_error(diff);
+    record.changed_controls = differences(record.parameters, parameters, allow_control_changes);
     get(is, record.path, "load path");
     record.response_csv = get_text(is, "response table");
     record.newton_csv = get_text(is, "Newton table");

@@ -4,7 +4,8 @@
 // load path and the tables written so far. Keyed by positions, not by rank or DoF numbers,
 // so a run checkpointed on N ranks continues on any number of ranks. The file is checked
 // (micro/checked_file.h: magic, version, size, CRC-32) and carries the parameters it was
-// written with; a restart with other parameters is refused naming the first differing entry.
+// written with; a restart with other parameters is refused naming the first differing entry,
+// unless the differences are solver controls and they are allowed (--change-controls).
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/load_stepping.h"
 
@@ -24,6 +25,8 @@ struct Fe2RunRecord {
   std::string parameters; ///< the parameters as used (ParameterHandler::ShortPRM)
   std::string response_csv, newton_csv;
   std::vector<std::pair<double, std::string>> pvd; ///< (load factor, .pvtu) of the fields
+  /// The solver controls this run changes against the checkpointed one (allowed changes).
+  std::vector<std::string> changed_controls;
 };
 
 /// Collective; rank 0 writes `path` atomically. `revs` may be null (a model without history).
@@ -33,7 +36,11 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
 /// Collective: every rank reads `path`, checks it against `parameters` (ShortPRM of this
 /// run), and restores the converged solution of `problem` (after setup) and the committed
 /// state of every REV of `revs`. Throws std::runtime_error naming the path and the problem.
+/// Other parameters are refused, unless `allow_control_changes` and they are solver controls
+/// (Newton, Load stepping, Linear solver, Output, the REV solver's entries of
+/// Material model/Dem rev but REV size, Boundary constraint and Stress definition).
 Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& parameters,
-                                 CosseratProblem& problem, fe2::DemRevModel* revs);
+                                 CosseratProblem& problem, fe2::DemRevModel* revs,
+                                 bool allow_control_changes = false);
 
 } // namespace cosmic::macro

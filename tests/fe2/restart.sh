@@ -4,7 +4,8 @@
 #      on NP_RESTART ranks gives the response of the uninterrupted run REFERENCE: every
 #      column bit for bit on the same rank count, strains and stresses to 1e-8 otherwise
 #      (check_response.py);
-#   2. a restart with another parameter is refused naming the entry;
+#   2. a restart with another parameter is refused naming the entry, unless it is a solver
+#      control and --change-controls allows it (listed); a mesh entry is refused even then;
 #   3. a corrupted checkpoint is refused (checksum), and the folder's results stay as they were.
 # Usage: restart.sh <fe2_biaxial> <mpirun> <small.prm> <work dir> <NP_STOP> <NP_RESTART>
 #                   <reference response.csv> <check_response.py>
@@ -33,6 +34,22 @@ printf 'include %s\nsubsection Output\n set Directory = %s\nend\nsubsection Newt
 msg=$(run 1 "$work/$name.other.prm" --restart 2>&1); rc=$?
 [ "$rc" -ne 0 ] || fail "a restart with other parameters was accepted"
 echo "$msg" | grep -q "Newton/Max iterations" || fail "the refusal does not name the entry: $msg"
+# ... unless solver controls may change (--change-controls): then the change is listed
+msg=$(run 1 "$work/$name.other.prm" --restart --change-controls --max-steps 1 2>&1); rc=$?
+[ "$rc" -eq 2 ] || fail "a restart with a changed solver control ended with $rc: $msg"
+echo "$msg" | grep -q "changed solver control: 'Newton/Max iterations' was 15" ||
+  fail "the changed control is not listed: $msg"
+cp "$work/$name.good" "$out/checkpoint.bin"
+# ... and what is solved may not change even then
+printf 'include %s\nsubsection Output\n set Directory = %s\nend\nsubsection Mesh\n set Cells in x = 3\nend\n' \
+  "$small" "$out" > "$work/$name.mesh.prm"
+msg=$(run 1 "$work/$name.mesh.prm" --restart --change-controls 2>&1); rc=$?
+[ "$rc" -ne 0 ] || fail "a restart on another mesh was accepted"
+echo "$msg" | grep -q "Mesh/Cells in x.*not a solver control" ||
+  fail "the refusal does not name the mesh entry: $msg"
+msg=$(run 1 "$prm" --change-controls 2>&1); rc=$?
+[ "$rc" -ne 0 ] && echo "$msg" | grep -q -- "--change-controls is an option of --restart" ||
+  fail "--change-controls without --restart was not refused: $msg"
 
 # 3. a corrupted checkpoint
 before=$(md5sum < "$out/response.csv")
