@@ -279,3 +279,71 @@ TEST(MacroSolver, ViscousRegularizationAddsTheRateStressOfEachStep) {
               -E_prime * eps_f, 1e-9 * E_prime * eps_f);
   EXPECT_EQ(elastic->viscous_stress().rms, 0.0);
 }
+
+namespace {
+/// Linear law that reports a third of its stiffness as its tangent (every Newton correction is
+/// three times too long) and fails where a point is stretched laterally (gamma11 > 0), as a
+/// grain skeleton that cannot take tension.
+class SoftTangentNoTensionModel : public LinearCosserat {
+public:
+  using LinearCosserat::LinearCosserat;
+  void evaluate(const ConstitutiveInputs& in, ConstitutiveOutputs& out) override {
+    for (std::size_t q = 0; q < in.size(); ++q)
+      if (in.strain[q][0][0] > 1e-9) {
+        ++failures;
+        throw ConstitutiveFailure("stretched");
+      }
+    LinearCosserat::evaluate(in, out);
+    for (std::size_t q = 0; q < in.size(); ++q) {
+      out.dstress_dstrain[q] /= 3;
+      out.dstress_dcurvature[q] /= 3;
+      out.dcouple_dstrain[q] /= 3;
+      out.dcouple_dcurvature[q] /= 3;
+    }
+  }
+  unsigned int failures = 0;
+};
+} // namespace
+
+// Under the confining pressure alone (platens held), the first correction through a tangent
+// three times too soft compresses the specimen three times too much, and the full second one
+// stretches it: the model fails there. The line search halves that correction like one that
+// raises |R|, and Newton reaches the elastic state T22 = -p lambda / (lambda + 2 mu); without
+// the line search the step fails at that correction.
+TEST(MacroSolver, LineSearchHalvesACorrectionAtWhichTheModelFails) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialSpecimen bp;
+  bp.cells_x = 2;
+  bp.cells_y = 2;
+  bp.rough_platens = false;
+  bp.platen_displacement = 0.0;
+  bp.confining_pressure = 0.1;
+  const auto solve = [&](unsigned int line_search_steps, double* T22, unsigned int* failures) {
+    BiaxialScenario scenario(bp);
+    SoftTangentNoTensionModel model(law);
+    NewtonParameters newton;
+    newton.max_iterations = 60;
+    newton.line_search_steps = line_search_steps;
+    CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
+    problem.setup();
+    const NewtonResult r = problem.solve_step(0.0);
+    *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+    *failures = model.failures;
+    return r;
+  };
+  double T22 = 0;
+  unsigned int failures = 0;
+  const NewtonResult searched = solve(6, &T22, &failures);
+  ASSERT_TRUE(searched.converged) << searched.failure;
+  EXPECT_GE(failures, 1u);
+  EXPECT_GE(searched.line_search_cuts, failures);
+  const double expected = -0.1 * law.lambda / (law.lambda + 2 * law.mu);
+  EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
+
+  const NewtonResult full = solve(0, &T22, &failures);
+  EXPECT_FALSE(full.converged);
+  EXPECT_EQ(failures, 1u);
+  EXPECT_NE(full.failure.find("constitutive failure in Newton iteration 2: stretched"),
+            std::string::npos)
+      << full.failure;
+}
