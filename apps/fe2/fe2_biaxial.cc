@@ -275,8 +275,12 @@ int run(int argc, char** argv) {
       long steps_this_run = 0;
       const auto save = [&](const LoadPathState& state) {
         write_fe2_checkpoint(checkpoint, problem, rev_model,
-                             Fe2RunRecord{state, short_prm.str(), response.csv(),
-                                          response.newton_csv(), fields.records()});
+                             Fe2RunRecord{state,
+                                          short_prm.str(),
+                                          response.csv(),
+                                          response.newton_csv(),
+                                          fields.records(),
+                                          {}});
         last_checkpoint = std::chrono::steady_clock::now();
       };
       const auto after_step = [&](const LoadStepInfo& info) {
