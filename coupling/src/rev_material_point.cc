@@ -337,15 +337,19 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   std::optional<micro::StaticEquilibrium> solver;
   if (params_.solver == RevSolver::newton)
     solver.emplace(contacts_, constraints_, mean_diameter_, params_.newton);
+  // The last static solve's report, as the response gives it.
+  const auto record = [&](const micro::StaticSolverReport& rep) {
+    response_.newton_residual = rep.residual_ratio;
+    response_.zero_modes = rep.zero_modes;
+    response_.newton_converged = rep.converged;
+    response_.min_pivot_ratio = rep.min_pivot_ratio;
+  };
   // Newton from q; on success the trial state takes its solution and `path`.
   const auto try_newton = [&](Eigen::VectorXd& q, RevSolvePath path) {
     micro::StaticSolverReport rep;
     at_newton_equilibrium = newton(q, k, *solver, rep);
     response_.newton_iterations += rep.iterations;
-    response_.newton_residual = rep.residual_ratio;
-    response_.zero_modes = rep.zero_modes;
-    response_.newton_converged = rep.converged;
-    response_.min_pivot_ratio = rep.min_pivot_ratio;
+    record(rep);
     if (at_newton_equilibrium) {
       apply(trial_, q);
       response_.path = path;
@@ -423,10 +427,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
                      (rep.min_pivot_ratio >= -stability_round_off || spectrally_stable());
     }
     response_.newton_iterations += rep.iterations;
-    response_.newton_residual = rep.residual_ratio;
-    response_.zero_modes = rep.zero_modes;
-    response_.newton_converged = rep.converged;
-    response_.min_pivot_ratio = rep.min_pivot_ratio;
+    record(rep);
     if ((rep.converged && rep.stable) || quasi_static) {
       at_newton_equilibrium = true;
       response_.quasi_static = quasi_static;
@@ -444,10 +445,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       // a rearranging REV and fail where the last step succeeded.
       Eigen::VectorXd q = contacts_.configuration(committed_);
       const micro::StaticSolverReport rep = solver->linearize(q, constraint_values(k));
-      response_.newton_residual = rep.residual_ratio;
-      response_.zero_modes = rep.zero_modes;
-      response_.newton_converged = rep.converged;
-      response_.min_pivot_ratio = rep.min_pivot_ratio;
+      record(rep);
       response_.quasi_static = committed_quasi_static_;
       response_.path = RevSolvePath::committed;
       response_.converged = true;
