@@ -165,6 +165,24 @@ void BM_RevMaterialPointDynamic(benchmark::State& state) {
 BENCHMARK(BM_RevMaterialPointDynamic)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RevMaterialPoint)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The contact resultants of an REV_5 at rest (micro::StaticContacts::evaluate), the kernel of
+// every static solve and descent step: arg 0 forces only (a descent step), arg 1 with the
+// Jacobian (a Newton iteration).
+void BM_StaticContacts(benchmark::State& state) {
+  const micro::Sample& s = small_relaxed_packing();
+  coupling::RevMaterialPoint point(s, micro::central_grain(s), 2.5 * s.mean_equal_area_diameter());
+  const micro::StaticContacts contacts(point.committed_state());
+  const Eigen::VectorXd q = contacts.configuration(point.committed_state());
+  micro::StaticContactState out;
+  for (auto _ : state) {
+    contacts.evaluate(q, state.range(0) != 0, out);
+    benchmark::DoNotOptimize(out.resultant.data());
+  }
+  state.counters["grains"] = contacts.grains();
+  state.counters["contacts"] = static_cast<double>(out.contacts.size());
+}
+BENCHMARK(BM_StaticContacts)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // A larger packing for REV_19 (about 300 members): 1200 grains.
 const micro::Sample& large_relaxed_packing() {
   static const micro::Sample sample = [] {

@@ -75,6 +75,8 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.descent_newton_interval >= 1, "descent_newton_interval must be >= 1");
   check(params_.max_saddle_escapes >= 0, "max_saddle_escapes must be >= 0");
   check(params_.quasi_static_tolerance >= 0.0, "quasi_static_tolerance must be >= 0");
+  check(params_.descent_stall_ratio >= 0.0 && params_.descent_stall_ratio < 1.0,
+        "descent_stall_ratio must be in [0, 1)");
   check(params_.boundary == RevBoundary::affine || params_.solver == RevSolver::newton,
         std::string("boundary ") + to_string(params_.boundary) +
             " needs solver newton (the dynamics hold the boundary particles, as affine does)");
@@ -361,6 +363,23 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   const auto try_relaxed = [&](Eigen::VectorXd& q) {
     const Eigen::VectorXd b = constraint_values(k);
     const double quasi = params_.quasi_static_tolerance;
+    // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
+    // a state the descent rests at is stable if the stiffness' eigenvalues are.
+    const auto spectrally_stable = [&] {
+      return params_.relaxation == RevRelaxation::descent &&
+             solver->spectral_stability() >= -stability_round_off;
+    };
+    // A linearized relaxed state that may be taken as quasi-static: within the tolerance,
+    // factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent), and stable
+    // to round-off (a saddle's tangent has negative stiffness, and the macro Newton's next
+    // correction through it asks strains of order 1 of the point and its neighbours). Against
+    // the larger of the current and the consolidated mean contact force: an REV that loosens
+    // (its contact forces fall) is held to the forces it carried.
+    const auto acceptable = [&](const micro::StaticSolverReport& at) {
+      return solver->within(at.residual_ratio, quasi, reference_force_) &&
+             at.min_pivot_ratio != 0.0 &&
+             (at.min_pivot_ratio >= -stability_round_off || spectrally_stable());
+    };
     if (params_.relaxation == RevRelaxation::descent) {
       // In chunks, each followed by an attempt of Newton from where the descent is: near a
       // stable state Newton converges in a few iterations where the descent creeps along a
@@ -369,8 +388,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       // unstable) is moved off it along its unstable mode and goes on, up to twice.
       const double tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
       const double reference = quasi > 0 ? reference_force_ : 0.0;
+      bool stalled = false;
       for (int escape = 0;; ++escape) {
         bool stable = false;
+        double last_residual = std::numeric_limits<double>::infinity();
         for (int left = params_.max_descent_iterations; left > 0;) {
           const int chunk = std::min(left, params_.descent_newton_interval);
           const int taken = solver->descend(q, b, chunk, tolerance, reference);
@@ -386,8 +407,20 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
             stable = true;
             break;
           }
+          // Creeping along a soft valley at a state already acceptable as quasi-static: the
+          // rest of the budget would only lower a residual that is within the tolerance.
+          if (quasi > 0 && params_.descent_stall_ratio > 0) {
+            Eigen::VectorXd at = q;
+            const micro::StaticSolverReport rest = solver->linearize(at, b);
+            if (rest.residual_ratio > params_.descent_stall_ratio * last_residual &&
+                acceptable(rest)) {
+              stalled = true;
+              break;
+            }
+            last_residual = rest.residual_ratio;
+          }
         }
-        if (stable || escape == params_.max_saddle_escapes)
+        if (stable || stalled || escape == params_.max_saddle_escapes)
           break;
         Eigen::VectorXd at = q;
         const micro::StaticSolverReport rest = solver->linearize(at, b);
@@ -403,12 +436,6 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     }
     const Eigen::VectorXd relaxed = q;
     micro::StaticSolverReport rep = solver->solve(q, b);
-    // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
-    // a state the descent rests at is stable if the stiffness' eigenvalues are.
-    const auto spectrally_stable = [&] {
-      return params_.relaxation == RevRelaxation::descent &&
-             solver->spectral_stability() >= -stability_round_off;
-    };
     if (rep.converged && !rep.stable && spectrally_stable())
       rep.stable = true;
     bool quasi_static = false;
@@ -417,14 +444,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       const int iterations = rep.iterations;
       rep = solver->linearize(q, b);
       rep.iterations = iterations;
-      // Factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent).
-      // Against the larger of the current and the consolidated mean contact force: an REV
-      // that loosens (its contact forces fall) is held to the forces it carried. Stable to
-      // round-off: a saddle's tangent has negative stiffness, and the macro Newton's next
-      // correction through it asks strains of order 1 of the point and its neighbours.
-      quasi_static = solver->within(rep.residual_ratio, quasi, reference_force_) &&
-                     rep.min_pivot_ratio != 0.0 &&
-                     (rep.min_pivot_ratio >= -stability_round_off || spectrally_stable());
+      quasi_static = acceptable(rep);
     }
     response_.newton_iterations += rep.iterations;
     record(rep);
@@ -495,11 +515,21 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         // Pseudo-transient continuation from the predictor: it follows the REV to a stable
         // state as the damped dynamics would, without the move limit, at a fraction of their
         // cost. P and T have nothing else; D keeps the dynamics as the last resort.
-        q = contacts_.configuration(committed_);
-        predict(q, committed_kinematics_, k);
         if (params_.boundary != RevBoundary::affine)
           response_.path = RevSolvePath::relaxed;
-        try_relaxed(q);
+        // An REV that relaxed in an earlier iteration of this increment has rearranged
+        // already: with descend_from_relaxed its descent starts from that state moved to k,
+        // and from the predictor only if that fails.
+        if (relaxed_valid_ && params_.descend_from_relaxed) {
+          q = relaxed_q_;
+          predict(q, relaxed_kinematics_, k);
+          try_relaxed(q);
+        }
+        if (!at_newton_equilibrium) {
+          q = contacts_.configuration(committed_);
+          predict(q, committed_kinematics_, k);
+          try_relaxed(q);
+        }
       }
     }
     if (!at_newton_equilibrium && params_.boundary == RevBoundary::affine) {

@@ -455,6 +455,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
     // model fails at it.
     base = solution_;
     double alpha = 1;
+    bool full_usable = false; // the model answered the whole correction with a finite |R|
     for (unsigned int cut = 0;; ++cut) {
       solution_ = base;
       solution_.add(alpha, increment_);
@@ -473,9 +474,24 @@ NewtonResult CosseratProblem::solve_step(double t) {
       }
       assembled = true;
       const double r_new = residual_.l2_norm();
-      if ((std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r) ||
-          cut == newton_.line_search_steps)
+      if (cut == 0)
+        full_usable = std::isfinite(r_new);
+      if (std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r)
         break;
+      if (cut == newton_.line_search_steps) {
+        // No halving lowers |R|. The smallest correction leaves the iterate almost where it
+        // was, and the next iteration asks nearly the same correction again; with the full
+        // fallback the whole correction is taken instead, to move past the REVs' jumps.
+        if (newton_.line_search_full_fallback && full_usable && alpha < 1) {
+          alpha = 1;
+          solution_ = base;
+          solution_.add(alpha, increment_);
+          solution_ghosted_ = solution_;
+          if (!evaluate_and_assemble(k + 1, zero_constraints_))
+            return result;
+        }
+        break;
+      }
       alpha *= 0.5;
       ++result.line_search_cuts;
     }

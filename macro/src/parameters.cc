@@ -46,6 +46,11 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "smallest one is taken if none does (a failure there fails the step). A "
                     "response with kinks (contacts of an REV that open or close) otherwise "
                     "makes Newton cycle between two iterates. 0: full corrections [-].");
+  prm.declare_entry("Line search fallback", "smallest", Patterns::Selection("smallest|full"),
+                    "The correction taken when no halving lowers |R|: smallest (the last "
+                    "halving) | full (the whole correction: the smallest leaves the iterate "
+                    "where it was, and the next iteration asks the same correction again, "
+                    "where REVs jump between states from one iterate to the next).");
   prm.declare_entry("Stall residual", "0", Patterns::Double(0.0, 1e300),
                     "A step whose iteration has stalled (|R_k| > |R_(k-2)| / 2, from iteration "
                     "3 on) is accepted if |R_k| <= this, and marked as stalled in the output. A "
@@ -75,6 +80,7 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   linear_tolerance = prm.get_double("Linear step tolerance");
   divergence_factor = prm.get_double("Divergence factor");
   line_search_steps = prm.get_integer("Line search steps");
+  line_search_full_fallback = prm.get("Line search fallback") == "full";
   stall_residual = prm.get_double("Stall residual");
   viscosity = prm.get_double("Viscosity");
   viscous_length = prm.get_double("Viscous length");

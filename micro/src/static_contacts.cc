@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <cosmic/micro/overlap.h>
 #include <cosmic/micro/overlap_derivatives.h>
 #include <cosmic/micro/static_contacts.h>
 #include <stdexcept>
@@ -15,12 +16,15 @@ StaticContacts::StaticContacts(const Sample& s) : law_(s.parameters().contact.no
   for (int g = 0; g < s.size(); ++g) {
     const PolygonView b = s.body_polygon(g);
     body_.insert(body_.end(), b.v, b.v + b.n);
+    body_normal_.resize(body_.size());
+    edge_normals(b, body_normal_.data() + offset_.back());
     offset_.push_back(static_cast<int>(body_.size()));
     radius_.push_back(s.radius(g));
     bounding_.push_back(s.bounding_radius(g));
     area_.push_back(s.area(g));
   }
   world_.resize(body_.size());
+  world_normal_.resize(body_.size());
   order_.resize(radius_.size());
 }
 
@@ -52,8 +56,10 @@ void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
   for (int g = 0; g < n; ++g) {
     const Vec2 x(q(3 * g), q(3 * g + 1));
     const double c = std::cos(q(3 * g + 2)), s = std::sin(q(3 * g + 2));
-    for (int k = offset_[g]; k < offset_[g + 1]; ++k)
+    for (int k = offset_[g]; k < offset_[g + 1]; ++k) {
       world_[k] = x + rotate(body_[k], c, s);
+      world_normal_[k] = rotate(body_normal_[k], c, s);
+    }
   }
   out.resultant.setZero(3 * n);
   out.contacts.clear();
@@ -84,8 +90,11 @@ void StaticContacts::evaluate(const Eigen::VectorXd& q, bool jacobian,
       const PolygonView pi{world_.data() + offset_[i], offset_[i + 1] - offset_[i]};
       const PolygonView pj{world_.data() + offset_[j], offset_[j + 1] - offset_[j]};
       // The plain kernel gives the values (the same with or without the Jacobian) and settles
-      // the many pairs whose bounding circles overlap but whose polygons do not.
-      if (!convex_overlap(pi, pj, xj - xi, ov) ||
+      // the many pairs whose bounding circles overlap but whose polygons do not. Its shapes
+      // are Sample's: rotated body normals, the bounding circle about the centre.
+      const ConvexShape si{pi.v, world_normal_.data() + offset_[i], pi.n, xi, bounding_[i]};
+      const ConvexShape sj{pj.v, world_normal_.data() + offset_[j], pj.n, xj, bounding_[j]};
+      if (!convex_overlap(si, sj, xj - xi, ov) ||
           (jacobian && !convex_overlap_derivatives(pi, xi, pj, xj, dov)))
         continue;
       StaticContact ct;

@@ -430,11 +430,72 @@ TEST(RevMaterialPointNewton, DescentFallbackAndQuasiStaticStates) {
       q->commit();
     }
   }
+  // A descent that creeps (here its residual falls by about 4.4 % per chunk of 10 evaluations,
+  // less than the stall ratio's 5 %) at a state within the quasi-static tolerance stops there:
+  // fewer force evaluations, a residual within the tolerance but above the 1e-3 of it the full
+  // descent reaches, the averages still within the tolerance's bound. Ratio 0 is the full descent.
+  {
+    coupling::RevMaterialParameters creeping = forced;
+    creeping.quasi_static_tolerance = 1e-3;
+    creeping.descent_newton_interval = 10;
+    coupling::RevMaterialResponse full, stalled;
+    for (const double ratio : {0.0, 0.95}) {
+      creeping.descent_stall_ratio = ratio;
+      RevMaterialPoint point(p.sample, r.basis, r.radius, creeping);
+      (ratio == 0 ? full : stalled) = point.evaluate(k, true);
+    }
+    ASSERT_TRUE(full.quasi_static);
+    ASSERT_TRUE(stalled.quasi_static);
+    EXPECT_LE(full.newton_residual, 1e-6);
+    EXPECT_GT(stalled.newton_residual, full.newton_residual);
+    EXPECT_LE(stalled.newton_residual, creeping.quasi_static_tolerance);
+    EXPECT_LT(stalled.newton_iterations, full.newton_iterations);
+    EXPECT_TRUE(stalled.tangent.allFinite());
+    EXPECT_LT(relative_difference(stalled.average, ref, p.mean_diameter),
+              10 * creeping.quasi_static_tolerance);
+    creeping.descent_stall_ratio = 1.0;
+    EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, creeping), std::invalid_argument);
+  }
   forced.quasi_static_tolerance = -1;
   EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);
   forced.quasi_static_tolerance = 0;
   forced.descent_newton_interval = 0;
   EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, forced), std::invalid_argument);
+}
+
+// With descend_from_relaxed, an REV that relaxed in an earlier macro iteration of the
+// increment and that Newton cannot take (here: any grain motion is "too far") descends from
+// that relaxed state moved to the new kinematics: the same equilibrium as the descent from the
+// predictor, in fewer force evaluations. A revert forgets the relaxed state.
+TEST(RevMaterialPointNewton, DescentFromTheRelaxedStateOfTheIncrement) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  const CosseratKinematics k = mixed_increment(p.mean_diameter);
+  CosseratKinematics k2 = k;
+  k2.strain *= 1.2;
+  k2.curvature *= 1.2;
+  coupling::RevMaterialParameters forced;
+  forced.max_grain_move = 1e-14;
+  forced.relaxation = coupling::RevRelaxation::descent;
+  forced.descent_newton_interval = forced.max_descent_iterations; // the descent alone
+  coupling::RevMaterialResponse from[2];
+  for (const bool reuse : {false, true}) {
+    forced.descend_from_relaxed = reuse;
+    RevMaterialPoint point(p.sample, r.basis, r.radius, forced);
+    ASSERT_EQ(point.evaluate(k, true).path, coupling::RevSolvePath::relaxed);
+    from[reuse] = point.evaluate(k2, true);
+    ASSERT_TRUE(from[reuse].converged) << reuse;
+    EXPECT_EQ(from[reuse].path, coupling::RevSolvePath::relaxed);
+    EXPECT_LT(from[reuse].newton_residual, 1e-9);
+    if (reuse) { // after a revert the descent starts from the predictor again
+      point.revert();
+      const coupling::RevMaterialResponse again = point.evaluate(k2, true);
+      EXPECT_GT(again.newton_iterations, from[1].newton_iterations);
+      EXPECT_LT(relative_difference(again.average, from[0].average, p.mean_diameter), 1e-8);
+    }
+  }
+  EXPECT_LT(relative_difference(from[1].average, from[0].average, p.mean_diameter), 1e-8);
+  EXPECT_LT(from[1].newton_iterations, from[0].newton_iterations);
 }
 
 TEST(RevMaterialPointNewton, RattlersAreRegularizedWithoutChangingTheAverages) {

@@ -347,3 +347,74 @@ TEST(MacroSolver, LineSearchHalvesACorrectionAtWhichTheModelFails) {
             std::string::npos)
       << full.failure;
 }
+
+namespace {
+/// Linear, with a tangent 1.5 times too stiff (Newton converges linearly, by 1/3 per
+/// iteration, without overshooting), and two ridges in x = gamma11 / gamma11_star: T11 gains
+/// +10 p for x in (0.668, 0.85) and +0.5 p for x in (0.88, 0.9). The first correction ends at
+/// x = 2/3; every halving of the second lands on the high ridge, its whole correction (x =
+/// 8/9) on the low one, where |R| is 0.61 p against 0.33 p before: no halving lowers |R|.
+class StiffTangentRidgeModel : public LinearCosserat {
+public:
+  StiffTangentRidgeModel(const CosseratElasticConstants& c, double gamma_star, double p)
+      : LinearCosserat(c), gamma_star_(gamma_star), p_(p) {}
+  void evaluate(const ConstitutiveInputs& in, ConstitutiveOutputs& out) override {
+    LinearCosserat::evaluate(in, out);
+    for (std::size_t q = 0; q < in.size(); ++q) {
+      const double x = in.strain[q][0][0] / gamma_star_;
+      if (x > 0.668 && x < 0.85)
+        out.stress[q][0][0] += 10 * p_;
+      else if (x > 0.88 && x < 0.9)
+        out.stress[q][0][0] += 0.5 * p_;
+      out.dstress_dstrain[q] *= 1.5;
+      out.dstress_dcurvature[q] *= 1.5;
+      out.dcouple_dstrain[q] *= 1.5;
+      out.dcouple_dcurvature[q] *= 1.5;
+    }
+  }
+
+private:
+  double gamma_star_, p_;
+};
+} // namespace
+
+// Under the confining pressure alone (platens held) the exact state is homogeneous, gamma11* =
+// -p / (lambda + 2 mu). Newton's second correction is one along which no halving lowers |R|
+// (the model above). The smallest halving leaves the iterate on the high ridge, whose stress
+// throws the next iterate far from the solution; the full fallback takes the whole
+// correction, from which Newton reaches the solution in fewer iterations. Both end at the
+// exact state, off the ridges.
+TEST(MacroSolver, LineSearchFullFallbackTakesTheWholeCorrectionWhereNoHalvingHelps) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  const double p = 0.1;
+  const double gamma_star = -p / (law.lambda + 2 * law.mu);
+  BiaxialSpecimen bp;
+  bp.cells_x = 2;
+  bp.cells_y = 2;
+  bp.rough_platens = false;
+  bp.platen_displacement = 0.0;
+  bp.confining_pressure = p;
+  const auto solve = [&](bool full, double* T22) {
+    BiaxialScenario scenario(bp);
+    StiffTangentRidgeModel model(law, gamma_star, p);
+    NewtonParameters newton;
+    newton.max_iterations = 60;
+    newton.line_search_full_fallback = full;
+    CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
+    problem.setup();
+    const NewtonResult r = problem.solve_step(0.0);
+    *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+    return r;
+  };
+  const double expected = -p * law.lambda / (law.lambda + 2 * law.mu);
+  double T22 = 0;
+  const NewtonResult full = solve(true, &T22);
+  ASSERT_TRUE(full.converged) << full.failure;
+  EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
+  EXPECT_EQ(full.line_search_cuts, NewtonParameters{}.line_search_steps);
+  const NewtonResult smallest = solve(false, &T22);
+  ASSERT_TRUE(smallest.converged) << smallest.failure;
+  EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
+  EXPECT_EQ(smallest.line_search_cuts, full.line_search_cuts);
+  EXPECT_GT(smallest.iterations, full.iterations);
+}

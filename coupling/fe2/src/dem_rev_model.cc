@@ -84,6 +84,17 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "Relaxation = descent: Newton is tried from the descent's state after every "
                     "this many force evaluations, and a stable equilibrium ends the descent, "
                     ">= 1.");
+  prm.declare_entry("Descent stall ratio", "0.9", P::Double(),
+                    "Relaxation = descent with a quasi-static tolerance: after a chunk of Descent "
+                    "Newton interval evaluations that Newton cannot end, the descent stops if its "
+                    "residual is above this fraction of the one after the previous chunk and its "
+                    "state is acceptable as quasi-static (that state is taken), in [0, 1); 0: "
+                    "never (it runs to 1e-3 of the tolerance or to Max descent iterations).");
+  prm.declare_entry("Descend from relaxed", "false", P::Bool(),
+                    "Relaxation = descent: an REV that relaxed in an earlier Newton iteration of "
+                    "the step, and that Newton and the substeps cannot take, descends from that "
+                    "relaxed state moved to the new strains (it has rearranged already), and "
+                    "from the affine predictor only if that fails.");
   prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
                     "A relaxed REV whose largest force on a free grain is at most this fraction "
                     "of the larger of its mean contact force and that of the consolidated state, "
@@ -124,6 +135,10 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.max_descent_iterations >= 1, "Max descent iterations", "must be >= 1");
   r.descent_newton_interval = prm.get_integer("Descent Newton interval");
   check(r.descent_newton_interval >= 1, "Descent Newton interval", "must be >= 1");
+  r.descent_stall_ratio = prm.get_double("Descent stall ratio");
+  check(r.descent_stall_ratio >= 0 && r.descent_stall_ratio < 1, "Descent stall ratio",
+        "must be in [0, 1)");
+  r.descend_from_relaxed = prm.get_bool("Descend from relaxed");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");

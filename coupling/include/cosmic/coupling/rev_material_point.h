@@ -142,11 +142,22 @@ struct RevMaterialParameters {
   /// The descent tries Newton from where it is after every this many force evaluations (a
   /// stable state ends it), >= 1; >= max_descent_iterations: only at its end.
   int descent_newton_interval = 2000;
+  /// Relaxation = descent with a quasi-static tolerance: after a chunk of
+  /// descent_newton_interval evaluations that Newton cannot end, the descent stops if its
+  /// residual is above this fraction of the residual after the previous chunk (it creeps along
+  /// a soft valley) and its state is acceptable as quasi-static (within the tolerance and
+  /// stable, as below); that state is then taken. In [0, 1); 0: never (the descent runs to 1e-3
+  /// of the tolerance or to max_descent_iterations).
+  double descent_stall_ratio = 0.9;
   /// Relaxation = descent: where Newton from the committed state fails, first try Newton from the
   /// last relaxed trial state since the last commit or revert, moved affinely to the new kinematics
   /// (the REV has already rearranged in an earlier macro iteration of the increment), before
   /// the substeps and the relaxation. Deterministic: the macro iterations are.
   bool reuse_relaxed = true;
+  /// With reuse_relaxed: where that Newton, and under P and T the substeps, fail too, the
+  /// descent starts from the last relaxed state moved to the new kinematics, and from the
+  /// predictor only if it ends without an acceptable state.
+  bool descend_from_relaxed = false;
   /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
   /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
   /// mean diameters along its unstable mode (micro::StaticEquilibrium::leave_saddle) and

@@ -27,7 +27,9 @@ struct NewtonParameters {
   double linear_tolerance = 1e-9;     ///< |R_k| <= this |R_0| alone is enough ("linear step")
   double divergence_factor = 1e4;     ///< |R_k| > this |R_0| means divergence
   unsigned int line_search_steps = 6; ///< halvings of a correction that raises |R| (0: none)
-  double stall_residual = 0;          ///< a stalled iteration with |R_k| <= this is accepted
+  /// If no halving lowers |R|: take the whole correction (true) instead of the smallest.
+  bool line_search_full_fallback = false;
+  double stall_residual = 0; ///< a stalled iteration with |R_k| <= this is accepted
   /// Viscous regularization of the step (docs/macro.md): T += eta dgamma/dt,
   /// m += eta l^2 dkappa/dt over the step, t = load factor times the scenario's strain scale.
   double viscosity = 0;      ///< eta [Pa]; 0: none

@@ -53,14 +53,16 @@ public:
   void evaluate(const Eigen::VectorXd& q, bool jacobian, StaticContactState& out) const;
 
 private:
-  std::vector<Vec2> body_;       ///< body-frame vertices (Sample::body_polygon), flat
-  std::vector<int> offset_{0};   ///< grain g: body_[offset_[g] .. offset_[g+1])
-  std::vector<double> radius_;   ///< equal-area radius
-  std::vector<double> bounding_; ///< bounding radius about the centre
-  std::vector<double> area_;     ///< grain area
+  std::vector<Vec2> body_;        ///< body-frame vertices (Sample::body_polygon), flat
+  std::vector<Vec2> body_normal_; ///< their outward unit edge normals, as Sample's
+  std::vector<int> offset_{0};    ///< grain g: body_[offset_[g] .. offset_[g+1])
+  std::vector<double> radius_;    ///< equal-area radius
+  std::vector<double> bounding_;  ///< bounding radius about the centre
+  std::vector<double> area_;      ///< grain area
   NormalContactParameters law_;
-  mutable std::vector<Vec2> world_; ///< work: world vertices at q
-  mutable std::vector<int> order_;  ///< work: grains sorted by their leftmost extent
+  mutable std::vector<Vec2> world_;        ///< work: world vertices at q
+  mutable std::vector<Vec2> world_normal_; ///< work: world edge normals at q
+  mutable std::vector<int> order_;         ///< work: grains sorted by their leftmost extent
 };
 
 } // namespace cosmic::micro
