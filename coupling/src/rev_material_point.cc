@@ -380,6 +380,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
              at.min_pivot_ratio != 0.0 &&
              (at.min_pivot_ratio >= -stability_round_off || spectrally_stable());
     };
+    // The descent stopped creeping at a state Newton has just failed to polish (below).
+    bool stalled = false;
     if (params_.relaxation == RevRelaxation::descent) {
       // In chunks, each followed by an attempt of Newton from where the descent is: near a
       // stable state Newton converges in a few iterations where the descent creeps along a
@@ -388,7 +390,6 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       // unstable) is moved off it along its unstable mode and goes on, up to twice.
       const double tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
       const double reference = quasi > 0 ? reference_force_ : 0.0;
-      bool stalled = false;
       for (int escape = 0;; ++escape) {
         bool stable = false;
         double last_residual = std::numeric_limits<double>::infinity();
@@ -435,7 +436,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
     }
     const Eigen::VectorXd relaxed = q;
-    micro::StaticSolverReport rep = solver->solve(q, b);
+    // A stalled descent's state is one Newton was tried from and failed at: not again.
+    micro::StaticSolverReport rep;
+    if (!stalled)
+      rep = solver->solve(q, b);
     if (rep.converged && !rep.stable && spectrally_stable())
       rep.stable = true;
     bool quasi_static = false;

@@ -305,6 +305,26 @@ public:
 };
 } // namespace
 
+namespace {
+/// One load step of a 2 x 2 specimen with smooth held platens under the confining pressure p
+/// alone (the exact state is homogeneous): its Newton result, and T22 from the platen reaction.
+NewtonResult solve_confined(ConstitutiveModel& model, const NewtonParameters& newton, double p,
+                            double* T22) {
+  BiaxialSpecimen bp;
+  bp.cells_x = 2;
+  bp.cells_y = 2;
+  bp.rough_platens = false;
+  bp.platen_displacement = 0.0;
+  bp.confining_pressure = p;
+  BiaxialScenario scenario(bp);
+  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
+  problem.setup();
+  const NewtonResult r = problem.solve_step(0.0);
+  *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+  return r;
+}
+} // namespace
+
 // Under the confining pressure alone (platens held), the first correction through a tangent
 // three times too soft compresses the specimen three times too much, and the full second one
 // stretches it: the model fails there. The line search halves that correction like one that
@@ -312,22 +332,12 @@ public:
 // the line search the step fails at that correction.
 TEST(MacroSolver, LineSearchHalvesACorrectionAtWhichTheModelFails) {
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialSpecimen bp;
-  bp.cells_x = 2;
-  bp.cells_y = 2;
-  bp.rough_platens = false;
-  bp.platen_displacement = 0.0;
-  bp.confining_pressure = 0.1;
   const auto solve = [&](unsigned int line_search_steps, double* T22, unsigned int* failures) {
-    BiaxialScenario scenario(bp);
     SoftTangentNoTensionModel model(law);
     NewtonParameters newton;
     newton.max_iterations = 60;
     newton.line_search_steps = line_search_steps;
-    CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
-    problem.setup();
-    const NewtonResult r = problem.solve_step(0.0);
-    *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+    const NewtonResult r = solve_confined(model, newton, 0.1, T22);
     *failures = model.failures;
     return r;
   };
@@ -388,23 +398,12 @@ TEST(MacroSolver, LineSearchFullFallbackTakesTheWholeCorrectionWhereNoHalvingHel
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
   const double p = 0.1;
   const double gamma_star = -p / (law.lambda + 2 * law.mu);
-  BiaxialSpecimen bp;
-  bp.cells_x = 2;
-  bp.cells_y = 2;
-  bp.rough_platens = false;
-  bp.platen_displacement = 0.0;
-  bp.confining_pressure = p;
   const auto solve = [&](bool full, double* T22) {
-    BiaxialScenario scenario(bp);
     StiffTangentRidgeModel model(law, gamma_star, p);
     NewtonParameters newton;
     newton.max_iterations = 60;
     newton.line_search_full_fallback = full;
-    CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
-    problem.setup();
-    const NewtonResult r = problem.solve_step(0.0);
-    *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
-    return r;
+    return solve_confined(model, newton, p, T22);
   };
   const double expected = -p * law.lambda / (law.lambda + 2 * law.mu);
   double T22 = 0;
