@@ -6,6 +6,7 @@ add_library(cosmic_coupling
   src/boundary_average.cc
   src/rev_boundary_constraints.cc
   src/rev_material_point.cc
+  src/rev_evaluate.cc
   src/rev_material_point_io.cc
   src/homogenizer_index.cc
   src/basis_particles.cc

@@ -311,7 +311,8 @@ int run(int argc, char** argv) {
               write_file_atomically(out_dir / "newton.csv", response.newton_csv());
             }
             if (output.vtu_interval > 0 && info.step % output.vtu_interval == 0)
-              fields.write(problem, info.step, info.load_factor);
+              fields.write(problem, info.step, info.load_factor,
+                           rev_model ? rev_model->diagnostics() : std::vector<PointField>{});
             const double elapsed =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             // Extrapolated from this process' own progress (a restart starts at its load factor).
@@ -323,8 +324,8 @@ int run(int argc, char** argv) {
                  << row.T22 / 1e3 << " kPa  eps_v " << std::setprecision(3) << 100 * row.eps_v
                  << " %  Newton " << info.newton.iterations << "  cutbacks " << info.cutbacks
                  << "  REV fallbacks " << row.rev_fallbacks << "  quasi-static "
-                 << row.rev_quasi_static << "  elapsed " << hms(elapsed) << "  left ~" << hms(left)
-                 << '\n';
+                 << row.rev_quasi_static << "  flowing " << row.rev_flowing << "  elapsed "
+                 << hms(elapsed) << "  left ~" << hms(left) << '\n';
             problem.pcout() << line.str();
             after_step(info);
           },

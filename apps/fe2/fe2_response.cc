@@ -1,5 +1,6 @@
 #include "fe2_response.h"
 
+#include <algorithm>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
@@ -16,7 +17,7 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,viscous_rms,newton_iterations,cutbacks,"
          "line_search_cuts,residual,stalled,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
-         "rev_seconds,rev_load_imbalance\n";
+         "rev_seconds,rev_load_imbalance,rev_flowing\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 
@@ -46,6 +47,24 @@ double Fe2Response::mean_boundary_displacement(dealii::types::boundary_id id,
 
 void Fe2Response::restore(std::string csv, std::string newton_csv) {
   const auto header = [](const std::string& table) { return table.substr(0, table.find('\n')); };
+  // A table of a version with fewer columns at its end: those columns are 0 in its rows.
+  const std::string old = header(csv), now = header(csv_);
+  if (old != now && now.compare(0, old.size() + 1, old + ",") == 0) {
+    const std::string tail = now.substr(old.size());
+    const std::string zeros(std::count(tail.begin(), tail.end(), ','), ',');
+    std::string upgraded = now + '\n';
+    std::istringstream rows(csv.substr(csv.find('\n') + 1));
+    std::string row;
+    while (std::getline(rows, row)) {
+      upgraded += row;
+      for (char c : zeros) {
+        upgraded += c;
+        upgraded += '0';
+      }
+      upgraded += '\n';
+    }
+    csv = std::move(upgraded);
+  }
   if (header(csv) != header(csv_) || header(newton_csv) != header(newton_csv_))
     throw std::runtime_error("the checkpoint's response table has the columns \"" + header(csv) +
                              "\", this version writes \"" + header(csv_) +
@@ -77,6 +96,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     r.rev_newton_iterations = sum(t.newton_iterations - seen_.newton_iterations, comm);
     r.rev_fallbacks = sum(t.fallbacks - seen_.fallbacks, comm);
     r.rev_quasi_static = sum(t.quasi_static - seen_.quasi_static, comm);
+    r.rev_flowing = sum(t.flowing - seen_.flowing, comm);
     r.rev_dem_steps = static_cast<long long>(
         sum(static_cast<double>(t.dem_steps - seen_.dem_steps), comm)); // exact below 2^53
     const double mine = t.seconds - seen_.seconds;
@@ -92,7 +112,8 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << ',' << std::setprecision(6) << info.newton.final_residual << ',' << info.newton.stalled
       << std::setprecision(12) << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ','
       << r.rev_fallbacks << ',' << r.rev_quasi_static << ',' << r.rev_dem_steps << ','
-      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << '\n';
+      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing
+      << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

@@ -15,7 +15,7 @@ struct Fe2Row {
   double eps11 = 0, eps22 = 0, eps_v = 0, T11 = 0, T22 = 0;
   double viscous_rms = 0; ///< RMS over the specimen of the regularization's stress [Pa]
   std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0,
-              rev_quasi_static = 0;
+              rev_quasi_static = 0, rev_flowing = 0;
   long long rev_dem_steps = 0;
   double rev_seconds = 0, rev_imbalance = 0; ///< max over ranks; max / mean over ranks
 };
@@ -30,8 +30,8 @@ public:
   const std::string& csv() const { return csv_; }
   /// newton.csv: |R_k| of every Newton iteration of every converged step.
   const std::string& newton_csv() const { return newton_csv_; }
-  /// Puts back the tables of a checkpointed run (restart); refuses a table whose columns are
-  /// not this version's.
+  /// Puts back the tables of a checkpointed run (restart). A response table whose columns are
+  /// this version's first ones gets 0 in the columns it lacks; any other is refused.
   void restore(std::string csv, std::string newton_csv);
 
 private:

@@ -1,5 +1,6 @@
 #include "boundary_average.h"
 #include "rev_boundary_constraints.h"
+#include "rev_evaluate.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +13,6 @@
 namespace cosmic::coupling {
 
 namespace {
-
-/// Smallest pivot ratio, or smallest real part of an eigenvalue over the largest modulus, that
-/// still counts as stable for a relaxed state: rattlers give +-1e-10 to 1e-8 (method.md 6.4).
-constexpr double stability_round_off = 1e-5;
 
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
@@ -38,6 +35,8 @@ const char* to_string(RevSolvePath p) {
     return "relaxed+newton";
   case RevSolvePath::committed:
     return "committed";
+  case RevSolvePath::flowing:
+    return "flowing";
   }
   return "?";
 }
@@ -74,6 +73,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.max_descent_iterations >= 1, "max_descent_iterations must be >= 1");
   check(params_.descent_newton_interval >= 1, "descent_newton_interval must be >= 1");
   check(params_.max_saddle_escapes >= 0, "max_saddle_escapes must be >= 0");
+  check(params_.flow_iterations >= 0, "flow_iterations must be >= 0");
   check(params_.quasi_static_tolerance >= 0.0, "quasi_static_tolerance must be >= 0");
   check(params_.descent_stall_ratio >= 0.0 && params_.descent_stall_ratio < 1.0,
         "descent_stall_ratio must be in [0, 1)");
@@ -207,15 +207,15 @@ bool RevMaterialPoint::newton(Eigen::VectorXd& q, const CosseratKinematics& to,
 }
 
 Eigen::Matrix<double, 6, 6>
-RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver) const {
+RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver,
+                                    const micro::Sample& s) const {
   Eigen::MatrixXd dq, dR;
   solver.sensitivities(constraint_rates_, dq, dR);
   const int nb = static_cast<int>(boundary_.size());
   std::vector<detail::BoundaryEntry> entry(nb), d_entry(nb);
   for (int b = 0; b < nb; ++b) {
     const int g = boundary_[b];
-    entry[b] = {trial_.position(g) - origin_, -Vec2(trial_.contact_force(g)),
-                -trial_.contact_moment(g)};
+    entry[b] = {s.position(g) - origin_, -Vec2(s.contact_force(g)), -s.contact_moment(g)};
   }
   detail::AverageScratch scratch;
   scratch.reserve(nb);
@@ -237,7 +237,7 @@ RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver) cons
                                         &dV);
     if (params_.stress == RevStressDefinition::rim_half) {
       // d of -(1/2V) sum f_on_i (x_j - x_i) over the contacts between boundary particles.
-      const Eigen::Matrix2d corr = rim_correction(trial_, r.volume);
+      const Eigen::Matrix2d corr = rim_correction(s, r.volume);
       Eigen::Matrix2d d = Eigen::Matrix2d::Zero();
       for (const micro::StaticContact& ct : solver.state().contacts) {
         if (!on_boundary_[ct.i] || !on_boundary_[ct.j])
@@ -245,7 +245,7 @@ RevMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver) cons
         Eigen::Matrix<double, 6, 1> dqij;
         dqij << dq.block<3, 1>(3 * ct.i, c), dq.block<3, 1>(3 * ct.j, c);
         const Vec2 df_j = ct.block.block<2, 6>(3, 0) * dqij; // d(force on j)
-        const Vec2 l = trial_.position(ct.j) - trial_.position(ct.i);
+        const Vec2 l = s.position(ct.j) - s.position(ct.i);
         const Vec2 dl(dqij(3) - dqij(0), dqij(4) - dqij(1));
         d += (-df_j) * l.transpose() + (-ct.force) * dl.transpose();
       }
@@ -330,265 +330,6 @@ Eigen::Matrix<double, 6, 1> RevMaterialPoint::components(const RevResult& r) {
   return c;
 }
 
-const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& k, bool tangent) {
-  // A blow-up leaves no trial state behind: commit() then refuses, the committed state is intact.
-  has_trial_ = false;
-  trial_ = committed_;
-  response_ = RevMaterialResponse{};
-  bool at_newton_equilibrium = false;
-  std::optional<micro::StaticEquilibrium> solver;
-  if (params_.solver == RevSolver::newton)
-    solver.emplace(contacts_, constraints_, mean_diameter_, params_.newton);
-  // The last static solve's report, as the response gives it.
-  const auto record = [&](const micro::StaticSolverReport& rep) {
-    response_.newton_residual = rep.residual_ratio;
-    response_.zero_modes = rep.zero_modes;
-    response_.newton_converged = rep.converged;
-    response_.min_pivot_ratio = rep.min_pivot_ratio;
-  };
-  // Newton from q; on success the trial state takes its solution and `path`.
-  const auto try_newton = [&](Eigen::VectorXd& q, RevSolvePath path) {
-    micro::StaticSolverReport rep;
-    at_newton_equilibrium = newton(q, k, *solver, rep);
-    response_.newton_iterations += rep.iterations;
-    record(rep);
-    if (at_newton_equilibrium) {
-      apply(trial_, q);
-      response_.path = path;
-      response_.converged = true;
-    }
-  };
-  // The relaxation from q, then Newton without the move limit; a relaxed state within the
-  // quasi-static tolerance is kept if Newton cannot polish it.
-  const auto try_relaxed = [&](Eigen::VectorXd& q) {
-    const Eigen::VectorXd b = constraint_values(k);
-    const double quasi = params_.quasi_static_tolerance;
-    // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
-    // a state the descent rests at is stable if the stiffness' eigenvalues are.
-    const auto spectrally_stable = [&] {
-      return params_.relaxation == RevRelaxation::descent &&
-             solver->spectral_stability() >= -stability_round_off;
-    };
-    // A linearized relaxed state that may be taken as quasi-static: within the tolerance,
-    // factorized (a pivot ratio of exactly 0 is a singular stiffness: no tangent), and stable
-    // to round-off (a saddle's tangent has negative stiffness, and the macro Newton's next
-    // correction through it asks strains of order 1 of the point and its neighbours). Against
-    // the larger of the current and the consolidated mean contact force: an REV that loosens
-    // (its contact forces fall) is held to the forces it carried.
-    const auto acceptable = [&](const micro::StaticSolverReport& at) {
-      return solver->within(at.residual_ratio, quasi, reference_force_) &&
-             at.min_pivot_ratio != 0.0 &&
-             (at.min_pivot_ratio >= -stability_round_off || spectrally_stable());
-    };
-    // The descent stopped creeping at a state Newton has just failed to polish (below).
-    bool stalled = false;
-    if (params_.relaxation == RevRelaxation::descent) {
-      // In chunks, each followed by an attempt of Newton from where the descent is: near a
-      // stable state Newton converges in a few iterations where the descent creeps along a
-      // soft valley; a saddle it may converge to is refused (unstable) and the descent goes on.
-      // A descent that comes to rest on a saddle (forces within the tolerance, the stiffness
-      // unstable) is moved off it along its unstable mode and goes on, up to twice.
-      const double tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
-      const double reference = quasi > 0 ? reference_force_ : 0.0;
-      for (int escape = 0;; ++escape) {
-        bool stable = false;
-        double last_residual = std::numeric_limits<double>::infinity();
-        for (int left = params_.max_descent_iterations; left > 0;) {
-          const int chunk = std::min(left, params_.descent_newton_interval);
-          const int taken = solver->descend(q, b, chunk, tolerance, reference);
-          response_.newton_iterations += taken;
-          left -= taken;
-          if (taken < chunk || left == 0)
-            break;
-          Eigen::VectorXd polished = q;
-          const micro::StaticSolverReport attempt = solver->solve(polished, b);
-          response_.newton_iterations += attempt.iterations;
-          if (attempt.converged && attempt.stable) {
-            q = polished;
-            stable = true;
-            break;
-          }
-          // Creeping along a soft valley at a state already acceptable as quasi-static: the
-          // rest of the budget would only lower a residual that is within the tolerance.
-          if (quasi > 0 && params_.descent_stall_ratio > 0) {
-            Eigen::VectorXd at = q;
-            const micro::StaticSolverReport rest = solver->linearize(at, b);
-            if (rest.residual_ratio > params_.descent_stall_ratio * last_residual &&
-                acceptable(rest)) {
-              stalled = true;
-              break;
-            }
-            last_residual = rest.residual_ratio;
-          }
-        }
-        if (stable || stalled || escape == params_.max_saddle_escapes)
-          break;
-        Eigen::VectorXd at = q;
-        const micro::StaticSolverReport rest = solver->linearize(at, b);
-        const bool at_rest = rest.residual_ratio <= std::max(quasi, params_.newton.tolerance);
-        if (!at_rest || rest.min_pivot_ratio >= -stability_round_off ||
-            solver->spectral_stability() >= -stability_round_off ||
-            !solver->leave_saddle(q, b, 1e-3 * mean_diameter_))
-          break;
-        ++response_.saddle_escapes;
-      }
-    } else {
-      response_.newton_iterations += solver->relax(q, b, params_.max_relaxation_iterations);
-    }
-    const Eigen::VectorXd relaxed = q;
-    // A stalled descent's state is one Newton was tried from and failed at: not again.
-    micro::StaticSolverReport rep;
-    if (!stalled)
-      rep = solver->solve(q, b);
-    if (rep.converged && !rep.stable && spectrally_stable())
-      rep.stable = true;
-    bool quasi_static = false;
-    if (!(rep.converged && rep.stable) && quasi > 0) {
-      q = relaxed;
-      const int iterations = rep.iterations;
-      rep = solver->linearize(q, b);
-      rep.iterations = iterations;
-      quasi_static = acceptable(rep);
-    }
-    response_.newton_iterations += rep.iterations;
-    record(rep);
-    if ((rep.converged && rep.stable) || quasi_static) {
-      at_newton_equilibrium = true;
-      response_.quasi_static = quasi_static;
-      apply(trial_, q);
-      response_.path = RevSolvePath::relaxed;
-      response_.converged = true;
-    }
-  };
-  try {
-    if (params_.solver == RevSolver::newton && committed_equilibrium_ &&
-        k.strain == committed_kinematics_.strain &&
-        k.curvature == committed_kinematics_.curvature) {
-      // The committed kinematics (the first iteration of every macro step asks them): the
-      // committed equilibrium answers them, as a second search could end at another state of
-      // a rearranging REV and fail where the last step succeeded.
-      Eigen::VectorXd q = contacts_.configuration(committed_);
-      const micro::StaticSolverReport rep = solver->linearize(q, constraint_values(k));
-      record(rep);
-      response_.quasi_static = committed_quasi_static_;
-      response_.path = RevSolvePath::committed;
-      response_.converged = true;
-      at_newton_equilibrium = true;
-    } else if (params_.solver == RevSolver::newton) {
-      // Predictor: the committed state moved by the affine motion of the increment.
-      Eigen::VectorXd q = contacts_.configuration(committed_);
-      predict(q, committed_kinematics_, k);
-      try_newton(q, RevSolvePath::newton);
-      // A relaxed state of this increment (an earlier iteration of the macro Newton) moved to
-      // k: the REV has rearranged already, Newton follows it from there.
-      if (!at_newton_equilibrium && relaxed_valid_) {
-        q = relaxed_q_;
-        predict(q, relaxed_kinematics_, k);
-        try_newton(q, RevSolvePath::relaxed);
-        response_.reused_relaxed = at_newton_equilibrium;
-      }
-      // P and T have no dynamics to fall back on: the increment in 2, 4, ... substeps.
-      for (int n = 2; !at_newton_equilibrium && params_.boundary != RevBoundary::affine &&
-                      n <= params_.max_substeps;
-           n *= 2) {
-        q = contacts_.configuration(committed_);
-        CosseratKinematics at = committed_kinematics_;
-        for (int i = 1; i <= n; ++i) {
-          CosseratKinematics next;
-          next.strain = committed_kinematics_.strain +
-                        (k.strain - committed_kinematics_.strain) * (double(i) / n);
-          next.curvature = committed_kinematics_.curvature +
-                           (k.curvature - committed_kinematics_.curvature) * (double(i) / n);
-          predict(q, at, next);
-          at = next;
-          if (i < n) {
-            micro::StaticSolverReport rep;
-            const bool ok = newton(q, next, *solver, rep);
-            response_.newton_iterations += rep.iterations;
-            if (!ok)
-              break;
-          } else {
-            try_newton(q, RevSolvePath::newton);
-          }
-        }
-        response_.substeps = n;
-      }
-      response_.fallback = response_.reused_relaxed || !at_newton_equilibrium;
-      if (!at_newton_equilibrium &&
-          (params_.boundary != RevBoundary::affine || params_.relaxed_fallback)) {
-        // Pseudo-transient continuation from the predictor: it follows the REV to a stable
-        // state as the damped dynamics would, without the move limit, at a fraction of their
-        // cost. P and T have nothing else; D keeps the dynamics as the last resort.
-        if (params_.boundary != RevBoundary::affine)
-          response_.path = RevSolvePath::relaxed;
-        // An REV that relaxed in an earlier iteration of this increment has rearranged
-        // already: with descend_from_relaxed its descent starts from that state moved to k,
-        // and from the predictor only if that fails.
-        if (relaxed_valid_ && params_.descend_from_relaxed) {
-          q = relaxed_q_;
-          predict(q, relaxed_kinematics_, k);
-          try_relaxed(q);
-        }
-        if (!at_newton_equilibrium) {
-          q = contacts_.configuration(committed_);
-          predict(q, committed_kinematics_, k);
-          try_relaxed(q);
-        }
-      }
-    }
-    if (!at_newton_equilibrium && params_.boundary == RevBoundary::affine) {
-      response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
-                              response_.converged);
-      response_.path = RevSolvePath::dynamic;
-      if (params_.solver == RevSolver::newton) {
-        // Polish the end state of the dynamics with Newton; keep it if that works.
-        Eigen::VectorXd q = contacts_.configuration(trial_);
-        try_newton(q, RevSolvePath::dynamic_polished);
-        if (!at_newton_equilibrium && params_.relaxed_fallback) { // e.g. a grain moved too far
-          q = contacts_.configuration(trial_);
-          try_relaxed(q);
-        }
-      }
-    }
-  } catch (...) {
-    trial_ = committed_;
-    throw;
-  }
-  if (at_newton_equilibrium)
-    response_.unbalanced_force_ratio = trial_.diagnostics().unbalanced_force_ratio;
-  if (at_newton_equilibrium && response_.path == RevSolvePath::relaxed && params_.reuse_relaxed &&
-      params_.relaxation == RevRelaxation::descent) {
-    relaxed_q_ = contacts_.configuration(trial_);
-    relaxed_kinematics_ = k;
-    relaxed_valid_ = true;
-  }
-  trial_kinematics_ = k;
-  has_trial_ = true;
-  trial_equilibrium_ = at_newton_equilibrium;
-  trial_quasi_static_ = response_.quasi_static;
-  response_.average = average(trial_);
-  if (tangent && at_newton_equilibrium) {
-    response_.tangent = condensed_tangent(*solver);
-    response_.condensed_tangent = true;
-  } else if (tangent && params_.boundary == RevBoundary::affine) {
-    const Eigen::Matrix<double, 6, 1> base = components(response_.average);
-    for (int c = 0; c < 6; ++c) {
-      CosseratKinematics perturbed = k;
-      const double h = c < 4 ? params_.strain_step : params_.strain_step / mean_diameter_;
-      if (c < 4)
-        perturbed.strain(c / 2, c % 2) += h;
-      else
-        perturbed.curvature(c - 4) += h;
-      micro::Sample s = trial_;
-      double unbalanced;
-      bool converged;
-      response_.steps += drive(s, k, perturbed, unbalanced, converged);
-      response_.tangent.col(c) = (components(average(s)) - base) / h;
-    }
-  }
-  return response_;
-}
-
 void RevMaterialPoint::commit() {
   if (!has_trial_)
     throw std::logic_error("RevMaterialPoint::commit: no trial state (call evaluate first)");
@@ -596,6 +337,7 @@ void RevMaterialPoint::commit() {
   committed_kinematics_ = trial_kinematics_;
   committed_equilibrium_ = trial_equilibrium_;
   committed_quasi_static_ = trial_quasi_static_;
+  committed_tangent_ = trial_tangent_;
   has_trial_ = false;
   relaxed_valid_ = false;
 }
@@ -607,6 +349,7 @@ void RevMaterialPoint::revert() {
   trial_kinematics_ = committed_kinematics_;
   trial_equilibrium_ = committed_equilibrium_;
   trial_quasi_static_ = committed_quasi_static_;
+  trial_tangent_ = committed_tangent_;
 }
 
 } // namespace cosmic::coupling

@@ -14,6 +14,7 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace cosmic::macro {
@@ -378,9 +379,11 @@ NewtonResult CosseratProblem::solve_step(double t) {
   interpolate_kinematics(committed_strain_, committed_curvature_);
 
   NewtonResult result;
-  double r0 = 0, last_correction = 0, step_change = 0;
-  PETScWrappers::MPI::Vector change(owned_, comm_), base(owned_, comm_);
-  bool assembled = false; // by the line search, at the iterate it accepted
+  double r0 = 0, last_correction = 0, step_change = 0, first_correction = 0;
+  PETScWrappers::MPI::Vector change(owned_, comm_), base(owned_, comm_), best(owned_, comm_);
+  double best_residual = std::numeric_limits<double>::infinity();
+  bool returned_to_best = false; // once per step (stall_to_best)
+  bool assembled = false;        // by the line search, at the iterate it accepted
   // The model and the system at solution_ for Newton iteration k; false (and the failure
   // recorded) on a ConstitutiveFailure.
   const auto evaluate_and_assemble = [&](unsigned int k, const AffineConstraints<double>& c) {
@@ -431,6 +434,48 @@ NewtonResult CosseratProblem::solve_step(double t) {
         result.iterations = k;
         return result;
       }
+      if (r < best_residual) {
+        best_residual = r;
+        best = solution_;
+      }
+      // Past a jump, or out of iterations: back to the best iterate if it was acceptable.
+      if (newton_.stall_to_best && !returned_to_best && best_residual <= newton_.stall_residual &&
+          (stalled || k == newton_.max_iterations || r > newton_.divergence_factor * r0)) {
+        returned_to_best = true;
+        solution_ = best;
+        solution_ghosted_ = solution_;
+        if (!evaluate_and_assemble(k + 1, zero_constraints_))
+          return result;
+        const double rb = residual_.l2_norm();
+        if (verbose_)
+          pcout_ << "    back to the best iterate of the step (|R| was " << std::scientific
+                 << std::setprecision(3) << best_residual << ")" << std::defaultfloat << '\n';
+        if (rb <= newton_.stall_residual) {
+          result.residuals.push_back(rb);
+          result.final_residual = rb;
+          result.converged = true;
+          result.stalled = true;
+          result.iterations = k + 1;
+          return result;
+        }
+        // The REVs answer otherwise there now: Newton goes on from it, if it has iterations left.
+        if (k < newton_.max_iterations) {
+          assembled = true;
+          last_correction = 0;
+          change = solution_;
+          change -= converged_solution_;
+          step_change = change.l2_norm();
+          continue;
+        }
+      }
+      if (newton_.progress_iterations > 0 && k == newton_.progress_iterations &&
+          best_residual > 0.5 * r0) {
+        std::ostringstream s;
+        s << "no progress: |R| above |R_0| / 2 after " << k << " iterations (best " << best_residual
+          << ", |R_0| = " << r0 << ")";
+        result.failure = s.str();
+        return result;
+      }
       if (r > newton_.divergence_factor * r0) {
         result.failure = "Newton diverged: |R| grew from " + std::to_string(r0) + " to " +
                          std::to_string(r) + " in " + std::to_string(k) + " iterations";
@@ -449,6 +494,19 @@ NewtonResult CosseratProblem::solve_step(double t) {
     } catch (const std::exception& e) {
       result.failure = std::string("linear solver failed: ") + e.what();
       return result;
+    }
+    // The trust region: no later correction larger than the first (times the ratio).
+    const double norm = increment_.l2_norm();
+    if (k == 0) {
+      first_correction = norm;
+    } else if (newton_.max_correction_ratio > 0 &&
+               norm > newton_.max_correction_ratio * first_correction && norm > 0) {
+      increment_ *= newton_.max_correction_ratio * first_correction / norm;
+      ++result.limited_corrections;
+      if (verbose_)
+        pcout_ << "    correction limited from " << std::scientific << std::setprecision(3) << norm
+               << " to " << newton_.max_correction_ratio * first_correction << std::defaultfloat
+               << '\n';
     }
     // Backtracking on |R| from the second iteration on (the first carries the boundary values
     // and is taken whole): halve the correction while it does not lower the residual or the

@@ -10,12 +10,14 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <sstream>
+#include <stdexcept>
 
 namespace cosmic::macro {
 
 using namespace dealii;
 
-void FieldOutput::write(const CosseratProblem& problem, unsigned int step, double time) {
+void FieldOutput::write(const CosseratProblem& problem, unsigned int step, double time,
+                        const std::vector<PointField>& extra) {
   const auto& tria = problem.triangulation();
   const MPI_Comm comm = problem.communicator();
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
@@ -27,6 +29,12 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
                                 "gamma_21", "gamma_22", "kappa_1", "kappa_2",  "rank"};
   constexpr unsigned int n_fields = sizeof(names) / sizeof(names[0]);
   std::vector<Vector<float>> cell_data(n_fields, Vector<float>(tria.n_active_cells()));
+  std::vector<Vector<float>> extra_data(extra.size(), Vector<float>(tria.n_active_cells()));
+  for (const PointField& x : extra)
+    if (x.values.size() != problem.point_inputs().size())
+      throw std::invalid_argument("FieldOutput: field '" + x.name + "' has " +
+                                  std::to_string(x.values.size()) + " values for " +
+                                  std::to_string(problem.point_inputs().size()) + " points");
   FEValues<2> fe_values(problem.mapping(), problem.fe(), problem.quadrature(), update_JxW_values);
   const auto& in = problem.point_inputs();
   const auto& out = problem.point_outputs();
@@ -36,6 +44,7 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
     fe_values.reinit(cell);
     const std::size_t p0 = problem.first_point(cell->active_cell_index());
     double f[n_fields] = {};
+    std::vector<double> fx(extra.size(), 0.0);
     double area = 0;
     for (unsigned int q = 0; q < problem.n_q_points(); ++q) {
       const double w = fe_values.JxW(q);
@@ -49,12 +58,16 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
           g[1][0], g[1][1], k[0],     k[1]};
       for (unsigned int i = 0; i + 1 < n_fields; ++i)
         f[i] += w * v[i];
+      for (std::size_t i = 0; i < extra.size(); ++i)
+        fx[i] += w * extra[i].values[p0 + q];
       area += w;
     }
     const auto c = cell->active_cell_index();
     for (unsigned int i = 0; i + 1 < n_fields; ++i)
       cell_data[i][c] = f[i] / area;
     cell_data[n_fields - 1][c] = rank;
+    for (std::size_t i = 0; i < extra.size(); ++i)
+      extra_data[i][c] = fx[i] / area;
   }
 
   DataOut<2> data_out;
@@ -68,6 +81,8 @@ void FieldOutput::write(const CosseratProblem& problem, unsigned int step, doubl
                            interpretation);
   for (unsigned int i = 0; i < n_fields; ++i)
     data_out.add_data_vector(cell_data[i], names[i], DataOut<2>::type_cell_data);
+  for (std::size_t i = 0; i < extra.size(); ++i)
+    data_out.add_data_vector(extra_data[i], extra[i].name, DataOut<2>::type_cell_data);
   const unsigned int degree = problem.fe().base_element(0).degree;
   data_out.build_patches(problem.mapping(), degree);
 

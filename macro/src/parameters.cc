@@ -57,6 +57,26 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
                     "response with jumps (an REV that rearranges between two nearby strains) "
                     "has a residual floor of the size of the jump, which no step size removes. "
                     "0: a stalled step is never accepted [N/m].");
+  prm.declare_entry("Stall to best iterate", "false", Patterns::Bool(),
+                    "With a Stall residual: a step whose iteration stalls above it, or runs out "
+                    "of iterations, goes back once to its best iterate (the smallest |R_k|, k >= "
+                    "1) if that was within the Stall residual, evaluates the model there again "
+                    "and accepts it (stalled) if |R| still is. Where REVs jump between states, "
+                    "an iterate within the Stall residual is otherwise left for one past a jump, "
+                    "from which the step does not recover.");
+  prm.declare_entry("Max correction ratio", "0", Patterns::Double(0.0, 1e300),
+                    "A Newton correction after the first of a step (which carries the load "
+                    "increment) whose norm exceeds this times the first one's is scaled down to "
+                    "it before the line search. Where REVs sit near an instability their "
+                    "tangent is nearly singular, and a correction of that size asks strains and "
+                    "rotations of order one of them; each REV evaluation there then costs "
+                    "seconds. 0: corrections are not limited [-].");
+  prm.declare_entry("Progress iterations", "0", Patterns::Integer(0),
+                    "A step whose |R| has not fallen below half of |R_0| within this many "
+                    "iterations fails at once and is cut back, instead of iterating to Max "
+                    "iterations: where REVs flow, an increment too large for them is not "
+                    "recovered, and every iteration at it costs the REVs' longest searches. 0: "
+                    "off [-].");
   prm.declare_entry("Viscosity", "0", Patterns::Double(0.0, 1e300),
                     "Viscous regularization eta of the load step: the residual adds the stress "
                     "eta (gamma - gamma_n) / dt and the couple stress eta l^2 (kappa - kappa_n) "
@@ -82,6 +102,9 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   line_search_steps = prm.get_integer("Line search steps");
   line_search_full_fallback = prm.get("Line search fallback") == "full";
   stall_residual = prm.get_double("Stall residual");
+  stall_to_best = prm.get_bool("Stall to best iterate");
+  max_correction_ratio = prm.get_double("Max correction ratio");
+  progress_iterations = prm.get_integer("Progress iterations");
   viscosity = prm.get_double("Viscosity");
   viscous_length = prm.get_double("Viscous length");
   prm.leave_subsection();

@@ -9,8 +9,11 @@ Asserts, at the last output step of RUN_NP1 (its response.csv gives eps22 and ep
   eps11 * W (the wall strain of response.csv);
 - phi and m are finite, and the cell mean of |m| (m_abs) is at least the norm of the cell mean
   of m (m_1, m_2), by the triangle inequality, and 0 only where both are;
-and that RUN_NP2's pieces, merged, hold the same points with the same u and phi to 1e-6 of
-their largest value (1 rank = 2 ranks; the files hold Float32, whose resolution is 6e-8). Bounds
+- the REV diagnostics: the fractions of points that fell back, are quasi-static or flow lie in
+  [0, 1], REVs did Newton iterations, and the accepted states are stable (cell mean of the
+  smallest pivot ratio >= -1e-5);
+and that RUN_NP2's pieces, merged, hold the same points with the same u, phi and REV Newton
+iterations (each REV does the same work on any rank count) to 1e-6 of their largest value (1 rank = 2 ranks; the files hold Float32, whose resolution is 6e-8). Bounds
 relative to the motion of a face are 1e-6 for the same reason.
 """
 
@@ -67,6 +70,16 @@ def main(run1, run2):
             fail(name)
     if not (np.isfinite(g.point_data["phi"]).all() and np.isfinite(m).all()):
         fail("phi or m not finite")
+    for name in ("rev_fallback", "rev_quasi_static", "rev_flowing"):
+        v = g.point_data[name]
+        if not (v.min() >= 0 and v.max() <= 1):
+            fail(f"{name} outside [0, 1]: [{v.min()}, {v.max()}]")
+    if not g.point_data["rev_newton_iterations"].max() > 0:
+        fail("no REV did a Newton iteration")
+    pivot = g.point_data["rev_min_pivot_ratio"].min()
+    print(f"smallest cell mean of the REVs' pivot ratio: {pivot:.3e}")
+    if not pivot >= -1e-5:
+        fail("an unstable accepted REV state")
     g2 = read_pvtu(os.path.join(run2, os.path.basename(path)))
     if len(g2.points) != len(g.points):
         fail(f"{len(g2.points)} points on 2 ranks, {len(g.points)} on 1")
@@ -74,7 +87,7 @@ def main(run1, run2):
     a, b = key(g.points), key(g2.points)
     if np.abs(g.points[a] - g2.points[b]).max() > tol:
         fail("the 2-rank output has other points")
-    for name in ("u", "phi"):
+    for name in ("u", "phi", "rev_newton_iterations"):
         v1, v2 = g.point_data[name][a], g2.point_data[name][b]
         d = np.abs(v1 - v2).max() / max(np.abs(v1).max(), 1e-30)
         print(f"{name}: 1 rank - 2 ranks {d:.2e} of the largest value")

@@ -70,8 +70,8 @@ cp "$work/$name.good" "$out/checkpoint.bin"
 run "$np_restart" "$prm" --restart || fail "the restart did not finish"
 /usr/bin/python3 "$check" "$ref" "$out/response.csv" 1e5 || fail "restarted response differs"
 if [ "$np_stop" -eq "$np_restart" ]; then
-  # Every column but the timings (rev_seconds and rev_load_imbalance, the last two).
-  diff <(cut -d, -f1-18 "$ref") <(cut -d, -f1-18 "$out/response.csv") ||
+  # Every column but the timings (rev_seconds and rev_load_imbalance, columns 19 and 20).
+  diff <(cut -d, -f1-18,21- "$ref") <(cut -d, -f1-18,21- "$out/response.csv") ||
     fail "the restart on the same rank count is not bit-identical"
   diff "$(dirname "$ref")/newton.csv" "$out/newton.csv" || fail "newton.csv differs"
 fi

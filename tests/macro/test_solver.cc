@@ -172,12 +172,14 @@ private:
   double jump_, sign_ = 1;
 };
 
-NewtonResult jumping_step(double stall_residual) {
+NewtonResult jumping_step(double stall_residual, double jump = 1e-6,
+                          unsigned int progress_iterations = 0) {
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
   BiaxialScenario scenario(smooth_specimen());
-  JumpingModel model(law, 1e-6);
+  JumpingModel model(law, jump);
   NewtonParameters newton;
   newton.stall_residual = stall_residual;
+  newton.progress_iterations = progress_iterations;
   newton.line_search_steps = 0;
   CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, newton, {}, 0, false);
   problem.setup();
@@ -203,6 +205,24 @@ TEST(MacroSolver, StalledStepIsAcceptedOnlyBelowTheStallResidual) {
   EXPECT_GE(stalled.iterations, 3u);
   EXPECT_LE(stalled.final_residual, 4 * floor);
   EXPECT_GT(stalled.final_residual, 0.5 * stalled.residuals[stalled.iterations - 2]);
+}
+
+// A step whose |R| does not fall below |R_0| / 2 within `Progress iterations` fails there (and
+// would be cut back) instead of running to Max iterations: here a jump of the stress as large
+// as the step's load. The rule leaves a step that converges alone.
+TEST(MacroSolver, ProgressIterationsEndAStepThatDoesNotHalveItsResidual) {
+  const NewtonParameters defaults;
+  const NewtonResult slow = jumping_step(0.0, 1.0, 0);
+  ASSERT_FALSE(slow.converged);
+  ASSERT_EQ(slow.residuals.size(), defaults.max_iterations + 1);
+  for (std::size_t k = 1; k < slow.residuals.size(); ++k)
+    ASSERT_GT(slow.residuals[k], 0.5 * slow.residuals[0]) << k; // the jump keeps |R| up
+  const NewtonResult quick = jumping_step(0.0, 1.0, 3);
+  EXPECT_FALSE(quick.converged);
+  EXPECT_EQ(quick.residuals.size(), 4u);
+  EXPECT_NE(quick.failure.find("no progress"), std::string::npos) << quick.failure;
+  const NewtonResult fine = jumping_step(0.0, 0.0, 3);
+  EXPECT_TRUE(fine.converged) << fine.failure;
 }
 
 // The viscous regularization adds eta (gamma - gamma_n) / dt to the stress, dt the step's
@@ -323,6 +343,15 @@ NewtonResult solve_confined(ConstitutiveModel& model, const NewtonParameters& ne
   *T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
   return r;
 }
+
+/// solve_confined with the SoftTangentNoTensionModel at p = 0.1; `failures` its failures.
+NewtonResult solve_soft_tangent(const CosseratElasticConstants& law, const NewtonParameters& newton,
+                                double* T22, unsigned int* failures) {
+  SoftTangentNoTensionModel model(law);
+  const NewtonResult r = solve_confined(model, newton, 0.1, T22);
+  *failures = model.failures;
+  return r;
+}
 } // namespace
 
 // Under the confining pressure alone (platens held), the first correction through a tangent
@@ -333,13 +362,10 @@ NewtonResult solve_confined(ConstitutiveModel& model, const NewtonParameters& ne
 TEST(MacroSolver, LineSearchHalvesACorrectionAtWhichTheModelFails) {
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
   const auto solve = [&](unsigned int line_search_steps, double* T22, unsigned int* failures) {
-    SoftTangentNoTensionModel model(law);
     NewtonParameters newton;
     newton.max_iterations = 60;
     newton.line_search_steps = line_search_steps;
-    const NewtonResult r = solve_confined(model, newton, 0.1, T22);
-    *failures = model.failures;
-    return r;
+    return solve_soft_tangent(law, newton, T22, failures);
   };
   double T22 = 0;
   unsigned int failures = 0;
@@ -360,22 +386,25 @@ TEST(MacroSolver, LineSearchHalvesACorrectionAtWhichTheModelFails) {
 
 namespace {
 /// Linear, with a tangent 1.5 times too stiff (Newton converges linearly, by 1/3 per
-/// iteration, without overshooting), and two ridges in x = gamma11 / gamma11_star: T11 gains
-/// +10 p for x in (0.668, 0.85) and +0.5 p for x in (0.88, 0.9). The first correction ends at
-/// x = 2/3; every halving of the second lands on the high ridge, its whole correction (x =
-/// 8/9) on the low one, where |R| is 0.61 p against 0.33 p before: no halving lowers |R|.
+/// iteration, without overshooting: x = gamma11 / gamma11_star goes 2/3, 8/9, 26/27, ...
+/// towards 1), and ridges of stress: T11 gains height * p for x in (from, to).
+struct Ridge {
+  double from, to, height;
+};
 class StiffTangentRidgeModel : public LinearCosserat {
 public:
-  StiffTangentRidgeModel(const CosseratElasticConstants& c, double gamma_star, double p)
-      : LinearCosserat(c), gamma_star_(gamma_star), p_(p) {}
+  StiffTangentRidgeModel(const CosseratElasticConstants& c, double gamma_star, double p,
+                         std::vector<Ridge> ridges)
+      : LinearCosserat(c), gamma_star_(gamma_star), p_(p), ridges_(std::move(ridges)) {}
   void evaluate(const ConstitutiveInputs& in, ConstitutiveOutputs& out) override {
     LinearCosserat::evaluate(in, out);
     for (std::size_t q = 0; q < in.size(); ++q) {
       const double x = in.strain[q][0][0] / gamma_star_;
-      if (x > 0.668 && x < 0.85)
-        out.stress[q][0][0] += 10 * p_;
-      else if (x > 0.88 && x < 0.9)
-        out.stress[q][0][0] += 0.5 * p_;
+      for (const Ridge& r : ridges_)
+        if (x > r.from && x < r.to) {
+          out.stress[q][0][0] += r.height * p_;
+          break;
+        }
       out.dstress_dstrain[q] *= 1.5;
       out.dstress_dcurvature[q] *= 1.5;
       out.dcouple_dstrain[q] *= 1.5;
@@ -385,6 +414,7 @@ public:
 
 private:
   double gamma_star_, p_;
+  std::vector<Ridge> ridges_;
 };
 } // namespace
 
@@ -399,7 +429,10 @@ TEST(MacroSolver, LineSearchFullFallbackTakesTheWholeCorrectionWhereNoHalvingHel
   const double p = 0.1;
   const double gamma_star = -p / (law.lambda + 2 * law.mu);
   const auto solve = [&](bool full, double* T22) {
-    StiffTangentRidgeModel model(law, gamma_star, p);
+    // The first correction ends at x = 2/3; every halving of the second lands on the high
+    // ridge, its whole correction (x = 8/9) on the low one, where |R| is 0.61 p against 0.33 p
+    // before: no halving lowers |R|.
+    StiffTangentRidgeModel model(law, gamma_star, p, {{0.668, 0.85, 10}, {0.88, 0.9, 0.5}});
     NewtonParameters newton;
     newton.max_iterations = 60;
     newton.line_search_full_fallback = full;
@@ -416,4 +449,72 @@ TEST(MacroSolver, LineSearchFullFallbackTakesTheWholeCorrectionWhereNoHalvingHel
   EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
   EXPECT_EQ(smallest.line_search_cuts, full.line_search_cuts);
   EXPECT_GT(smallest.iterations, full.iterations);
+}
+
+// Under the confining pressure alone, the iterate before the ridge is within the stall
+// residual, the next one lands on the ridge and stalls above it. Without stall_to_best the
+// iteration goes on from the ridge; with it, the step goes back to that iterate and accepts it
+// (stalled), at its residual, within the residual's bound of the exact T22. A stall residual
+// below that iterate's |R| does not accept it.
+TEST(MacroSolver, StallToBestIterateAcceptsTheIterateBeforeAJump) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  const double p = 0.1;
+  const double gamma_star = -p / (law.lambda + 2 * law.mu);
+  const auto solve = [&](bool to_best, double stall, double* T22) {
+    // A ridge just short of the solution, on which the fifth iterate lands, as an REV that
+    // jumps to another state close to the converged strain.
+    StiffTangentRidgeModel model(law, gamma_star, p, {{0.99, 0.999, 10}});
+    NewtonParameters newton;
+    newton.max_iterations = 12;
+    newton.line_search_steps = 0;
+    newton.stall_residual = stall;
+    newton.stall_to_best = to_best;
+    return solve_confined(model, newton, p, T22);
+  };
+  double T22 = 0;
+  const NewtonResult plain = solve(false, 0, &T22);
+  ASSERT_GE(plain.residuals.size(), 6u);
+  // The jump: the fifth iterate's |R| is far above the fourth's.
+  const double before = plain.residuals[4], on_ridge = plain.residuals[5];
+  ASSERT_GT(on_ridge, 10 * before);
+  const double stall = 2 * before;
+  const NewtonResult without = solve(false, stall, &T22);
+  EXPECT_TRUE(!without.converged || without.iterations > 6) << without.iterations;
+  const NewtonResult with = solve(true, stall, &T22);
+  ASSERT_TRUE(with.converged) << with.failure;
+  EXPECT_TRUE(with.stalled);
+  EXPECT_EQ(with.final_residual, before);
+  EXPECT_LE(with.iterations, 7u);
+  const double expected = -p * law.lambda / (law.lambda + 2 * law.mu);
+  EXPECT_NEAR(T22, expected, 0.05 * std::abs(expected));
+  EXPECT_GT(std::abs(T22 - expected), 1e-9 * std::abs(expected)); // not the exact state
+  const NewtonResult strict = solve(true, 0.5 * before, &T22);
+  EXPECT_FALSE(strict.converged && strict.stalled && strict.final_residual == before);
+}
+
+// A correction after the first is limited to the first one's norm (Max correction ratio 1).
+// Through the tangent three times too soft, the second correction is twice as long as the
+// first and stretches the specimen, where the model fails (the line search then halves it).
+// Limited, it ends at zero strain: the model is never asked the stretched state, and Newton
+// with the line search still reaches the elastic state.
+TEST(MacroSolver, MaxCorrectionRatioKeepsLaterCorrectionsWithinTheFirst) {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  const auto solve = [&](double ratio, double* T22, unsigned int* failures) {
+    NewtonParameters newton;
+    newton.max_iterations = 80;
+    newton.max_correction_ratio = ratio;
+    return solve_soft_tangent(law, newton, T22, failures);
+  };
+  const double expected = -0.1 * law.lambda / (law.lambda + 2 * law.mu);
+  double T22 = 0;
+  unsigned int failures = 0;
+  const NewtonResult free = solve(0, &T22, &failures);
+  ASSERT_TRUE(free.converged) << free.failure;
+  EXPECT_GE(failures, 1u);
+  EXPECT_EQ(free.limited_corrections, 0u);
+  const NewtonResult limited = solve(1, &T22, &failures);
+  ASSERT_TRUE(limited.converged) << limited.failure;
+  EXPECT_EQ(failures, 0u);
+  EXPECT_GE(limited.limited_corrections, 1u);
+  EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
 }

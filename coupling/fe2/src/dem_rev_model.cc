@@ -95,6 +95,13 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "the step, and that Newton and the substeps cannot take, descends from that "
                     "relaxed state moved to the new strains (it has rearranged already), and "
                     "from the affine predictor only if that fails.");
+  prm.declare_entry("Flow iterations", "0", P::Integer(),
+                    "periodic and minimal with Relaxation = descent: an REV for which no "
+                    "acceptable static state is found flows; it answers with its state after "
+                    "exactly this many descent evaluations from the predictor (not in "
+                    "equilibrium) and the tangent of its last accepted equilibrium, as the "
+                    "peers' REVs answer after a fixed number of DEM steps (docs/method.md 6.4), "
+                    ">= 0; 0: the point fails and the step is cut back.");
   prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
                     "A relaxed REV whose largest force on a free grain is at most this fraction "
                     "of the larger of its mean contact force and that of the consolidated state, "
@@ -139,6 +146,8 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.descent_stall_ratio >= 0 && r.descent_stall_ratio < 1, "Descent stall ratio",
         "must be in [0, 1)");
   r.descend_from_relaxed = prm.get_bool("Descend from relaxed");
+  r.flow_iterations = prm.get_integer("Flow iterations");
+  check(r.flow_iterations >= 0, "Flow iterations", "must be >= 0");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
@@ -237,7 +246,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     try {
       responses_[q] = points_[q].evaluate(k, true);
       const auto& r = responses_[q];
-      if (!r.converged)
+      if (!r.converged && !r.flowing)
         why = "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
               ", path " + to_string(r.path) + ", last Newton " +
               (r.newton_converged ? "converged" : "unconverged") + " at residual " +
@@ -273,6 +282,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     statistics_.newton_iterations += r.newton_iterations;
     statistics_.fallbacks += r.fallback;
     statistics_.quasi_static += r.quasi_static;
+    statistics_.flowing += r.flowing;
     statistics_.dem_steps += r.steps;
   }
   statistics_.seconds =
@@ -282,11 +292,29 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   totals_.newton_iterations += statistics_.newton_iterations;
   totals_.fallbacks += statistics_.fallbacks;
   totals_.quasi_static += statistics_.quasi_static;
+  totals_.flowing += statistics_.flowing;
   totals_.dem_steps += statistics_.dem_steps;
   totals_.seconds += statistics_.seconds;
   totals_.max_point_seconds = std::max(totals_.max_point_seconds, slowest);
   if (!failure.empty())
     throw macro::ConstitutiveFailure(failure);
+}
+
+std::vector<macro::PointField> DemRevModel::diagnostics() const {
+  std::vector<macro::PointField> f = {{"rev_fallback", {}}, {"rev_quasi_static", {}},
+                                      {"rev_flowing", {}},  {"rev_newton_iterations", {}},
+                                      {"rev_residual", {}}, {"rev_min_pivot_ratio", {}}};
+  for (auto& x : f)
+    x.values.reserve(responses_.size());
+  for (const auto& r : responses_) {
+    f[0].values.push_back(r.fallback);
+    f[1].values.push_back(r.quasi_static);
+    f[2].values.push_back(r.flowing);
+    f[3].values.push_back(r.newton_iterations);
+    f[4].values.push_back(r.newton_residual);
+    f[5].values.push_back(r.min_pivot_ratio);
+  }
+  return f;
 }
 
 void DemRevModel::commit() {

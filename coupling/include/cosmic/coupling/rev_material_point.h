@@ -81,6 +81,7 @@ enum class RevSolvePath {
   dynamic_polished, ///< fallback: damped dynamics, then Newton from their end state
   relaxed,          ///< fallback: pseudo-transient continuation, then Newton (no move limit)
   committed,        ///< the committed equilibrium, asked at its own kinematics
+  flowing, ///< P and T without an acceptable static state: the bounded flow (flow_iterations)
 };
 
 const char* to_string(RevSolvePath p);
@@ -158,6 +159,14 @@ struct RevMaterialParameters {
   /// descent starts from the last relaxed state moved to the new kinematics, and from the
   /// predictor only if it ends without an acceptable state.
   bool descend_from_relaxed = false;
+  /// P and T with relaxation = descent: an REV for which the whole chain finds no acceptable
+  /// static state (it flows: an REV_5 sheared by a third under P) answers with its state after
+  /// exactly this many descent evaluations from the predictor, not in equilibrium, and with the
+  /// tangent of its last accepted equilibrium (response.flowing; docs/method.md 6.4), as the
+  /// peers' REVs answer after a fixed number of DEM steps. An REV that flows before it has
+  /// accepted any equilibrium (from the source state) has no such tangent: NaN, the point
+  /// fails. >= 0; 0: the point fails instead of flowing.
+  int flow_iterations = 0;
   /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
   /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
   /// mean diameters along its unstable mode (micro::StaticEquilibrium::leave_saddle) and
@@ -211,6 +220,9 @@ struct RevMaterialResponse {
   /// The equilibrium is a relaxed state within quasi_static_tolerance that Newton could not
   /// polish (newton_residual is its residual).
   bool quasi_static = false;
+  /// The REV flows (flow_iterations): the state is not an equilibrium, converged is false, and
+  /// the tangent is that of the last accepted equilibrium.
+  bool flowing = false;
   double min_pivot_ratio = 0;
 };
 
@@ -276,8 +288,9 @@ private:
   /// rim_half: the correction of <T> for the contacts between boundary particles, -(1/2V_R)
   /// sum f_on_i (x_j - x_i).
   Eigen::Matrix2d rim_correction(const micro::Sample& s, double volume) const;
-  /// The condensed tangent at the converged state of `solver` (the trial state).
-  Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver) const;
+  /// The condensed tangent at the converged (or linearized) state of `solver`, which is `s`.
+  Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver,
+                                                const micro::Sample& s) const;
 
   RevMaterialParameters params_;
   micro::Sample committed_, trial_;
@@ -288,6 +301,13 @@ private:
   /// the committed state itself (saved with it).
   bool trial_equilibrium_ = false, committed_equilibrium_ = false;
   bool trial_quasi_static_ = false, committed_quasi_static_ = false;
+  /// The condensed tangent of the trial (committed) state if it is an accepted equilibrium, the
+  /// tangent it answered with if it flows (that of the last equilibrium); NaN if none was
+  /// computed (a flowing REV then condenses the committed equilibrium's, and has none if it has
+  /// accepted no equilibrium yet: it fails). Saved with the state.
+  Eigen::Matrix<double, 6, 6> trial_tangent_ =
+      Eigen::Matrix<double, 6, 6>::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Matrix<double, 6, 6> committed_tangent_ = trial_tangent_;
   /// The last relaxed trial state since the last commit or revert, and its kinematics
   /// (reuse_relaxed).
   Eigen::VectorXd relaxed_q_;

@@ -40,7 +40,8 @@ struct NewtonResult {
   unsigned int linear_iterations = 0; ///< Krylov iterations summed over the step
   double initial_residual = 0;
   double final_residual = 0;
-  unsigned int line_search_cuts = 0; ///< halvings of corrections, summed over the step
+  unsigned int line_search_cuts = 0;    ///< halvings of corrections, summed over the step
+  unsigned int limited_corrections = 0; ///< scaled down by NewtonParameters::max_correction_ratio
   bool stalled = false;          ///< accepted by the stall rule (NewtonParameters::stall_residual)
   std::vector<double> residuals; ///< |R_k| of every iteration k (the rate is visible)
   std::string failure;           ///< why it did not converge (empty if converged)

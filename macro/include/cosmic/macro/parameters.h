@@ -30,6 +30,16 @@ struct NewtonParameters {
   /// If no halving lowers |R|: take the whole correction (true) instead of the smallest.
   bool line_search_full_fallback = false;
   double stall_residual = 0; ///< a stalled iteration with |R_k| <= this is accepted
+  /// A stalled iteration above stall_residual, or the last one, goes back (once per step) to
+  /// the best iterate of the step if that was within stall_residual, and accepts it there if
+  /// it still is (the REVs evaluated again at it).
+  bool stall_to_best = false;
+  /// A correction after the first of a step is scaled down to at most this times the first
+  /// one's norm before the line search (a trust region); 0: never.
+  double max_correction_ratio = 0;
+  /// A step whose |R| has not fallen below |R_0| / 2 in this many iterations fails (and is cut
+  /// back) at once; 0: only max_iterations ends it.
+  unsigned int progress_iterations = 0;
   /// Viscous regularization of the step (docs/macro.md): T += eta dgamma/dt,
   /// m += eta l^2 dkappa/dt over the step, t = load factor times the scenario's strain scale.
   double viscosity = 0;      ///< eta [Pa]; 0: none

@@ -50,17 +50,27 @@ inline void put_header(std::ostream& os, const char (&magic)[9], std::uint32_t v
   put(os, version);
 }
 
-/// Reads and checks what put_header wrote; `what` names the kind of file in the messages.
-inline void check_header(std::istream& is, const char (&magic)[9], std::uint32_t version,
-                         const std::string& what) {
+/// Reads what put_header wrote, accepting the versions [oldest, newest]; returns the version.
+/// `what` names the kind of file in the messages.
+inline std::uint32_t read_header(std::istream& is, const char (&magic)[9], std::uint32_t oldest,
+                                 std::uint32_t newest, const std::string& what) {
   char m[8];
   if (!is.read(m, 8) || std::memcmp(m, magic, 8) != 0)
     throw std::runtime_error("not a " + what + " (bad magic)");
   std::uint32_t v = 0;
   get(is, v, "format version");
-  if (v != version)
-    throw std::runtime_error(what + " has format version " + std::to_string(v) +
-                             ", this build reads version " + std::to_string(version));
+  if (v < oldest || v > newest)
+    throw std::runtime_error(
+        what + " has format version " + std::to_string(v) + ", this build reads version " +
+        (oldest == newest ? std::to_string(newest)
+                          : std::to_string(oldest) + " to " + std::to_string(newest)));
+  return v;
+}
+
+/// Reads and checks what put_header wrote (exactly `version`).
+inline void check_header(std::istream& is, const char (&magic)[9], std::uint32_t version,
+                         const std::string& what) {
+  read_header(is, magic, version, version, what);
 }
 
 } // namespace cosmic::micro::binary

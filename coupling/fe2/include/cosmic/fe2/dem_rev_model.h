@@ -11,11 +11,13 @@
 /// - Kinematics: the macro strain gamma and curvature kappa of the point drive its REV
 ///   (total, from the consolidated state); the REV answers with <T>, <m> and its tangent.
 /// - The points of a rank are evaluated in parallel with OpenMP (`Threads`, default 1: one per
-///   MPI rank). A blow-up, or an REV that reaches no equilibrium, is a ConstitutiveFailure
-///   naming the point: the load step is cut back. commit() / revert() reach every REV.
+///   MPI rank). A blow-up, or an REV that reaches no equilibrium (and does not flow, see
+///   `Flow iterations`), is a ConstitutiveFailure naming the point: the load step is cut back.
+///   commit() / revert() reach every REV.
 
 #include <cosmic/coupling/rev_material_point.h>
 #include <cosmic/macro/constitutive_model.h>
+#include <cosmic/macro/field_output.h>
 #include <cosmic/micro/sample.h>
 #include <limits>
 #include <memory>
@@ -29,6 +31,7 @@ struct RevStatistics {
   std::size_t newton_iterations = 0;
   std::size_t fallbacks = 0;    ///< Newton refused: damped dynamics
   std::size_t quasi_static = 0; ///< accepted within the quasi-static tolerance
+  std::size_t flowing = 0;      ///< no static state: the bounded flow answered (Flow iterations)
   std::int64_t dem_steps = 0;   ///< of the dynamics (fallbacks, or solver dynamic)
   double seconds = 0;           ///< wall time of the evaluation
   double max_point_seconds = 0; ///< the slowest point
@@ -61,6 +64,10 @@ public:
   int basis_grain(std::size_t q) const { return basis_[q]; }
   const coupling::RevMaterialResponse& response(std::size_t q) const { return responses_[q]; }
   const RevStatistics& last_statistics() const { return statistics_; }
+  /// What each point's REV did in the last evaluation, for the field output (one value per
+  /// point): rev_fallback, rev_quasi_static, rev_flowing (0/1), rev_newton_iterations, and
+  /// rev_residual and rev_min_pivot_ratio of its last static solve (RevMaterialResponse).
+  std::vector<macro::PointField> diagnostics() const;
   /// Sums over every evaluation so far (rejected attempts included); max_point_seconds is the
   /// largest of any evaluation.
   const RevStatistics& total_statistics() const { return totals_; }

@@ -1,0 +1,157 @@
+// The bounded flow of an REV without an acceptable static state (flow_iterations, docs/method.md
+// 6.5), under P on the relaxed 200-grain packing. Here every static solve is made to fail
+// (Newton's results are "too far", the Newton tolerance is below round-off, the descent is
+// short, no substeps and no quasi-static tolerance), so that the REV flows at a small mixed
+// increment whose static states are known from unforced REVs. Asserted: the flow keeps the
+// periodic constraint to round-off, its residual falls as its budget grows until it ends at
+// the static state the relaxation finds, it is a deterministic function of the kinematics, it
+// answers with the tangent of the last accepted equilibrium, and it continues bit-identically
+// after a save and a load.
+#include "common/relaxed_packing.h"
+#include "rev_tangent_expect.h"
+
+#include <cosmic/coupling/rev_material_point.h>
+#include <gtest/gtest.h>
+#include <sstream>
+
+using namespace cosmic;
+using coupling::CosseratKinematics;
+using coupling::RevMaterialPoint;
+using coupling::RevMaterialResponse;
+using test::mixed_increment;
+
+namespace {
+
+coupling::RevMaterialParameters periodic() {
+  coupling::RevMaterialParameters p;
+  p.boundary = coupling::RevBoundary::periodic;
+  p.relaxation = coupling::RevRelaxation::descent;
+  return p;
+}
+
+/// No static solve can succeed; flow_iterations decides between flowing and failing.
+coupling::RevMaterialParameters without_static_state(int flow_iterations) {
+  coupling::RevMaterialParameters p = periodic();
+  p.max_grain_move = 1e-14;
+  p.newton.tolerance = 1e-17;
+  p.max_substeps = 1;
+  p.max_descent_iterations = 5;
+  p.flow_iterations = flow_iterations;
+  return p;
+}
+
+CosseratKinematics scaled(const CosseratKinematics& k, double f) {
+  CosseratKinematics s = k;
+  s.strain *= f;
+  s.curvature *= f;
+  return s;
+}
+
+double stress_difference(const RevMaterialResponse& a, const RevMaterialResponse& b) {
+  return (a.average.stress - b.average.stress).norm() / b.average.stress.norm();
+}
+
+} // namespace
+
+TEST(RevMaterialPointFlow, AnRevWithoutAStaticStateAnswersWithItsBoundedFlow) {
+  const auto& p = test::relaxed_packing();
+  const test::Rev5 r = test::central_rev5();
+  const CosseratKinematics k1 = mixed_increment(p.mean_diameter), k2 = scaled(k1, 2.0);
+  // The unforced REV: the equilibrium at k1 (committed, with its condensed tangent) and at k2.
+  RevMaterialPoint exact(p.sample, r.basis, r.radius, periodic());
+  const RevMaterialResponse at_k1 = exact.evaluate(k1, true);
+  ASSERT_TRUE(at_k1.converged);
+  ASSERT_TRUE(at_k1.condensed_tangent);
+  exact.commit();
+  std::stringstream committed;
+  exact.save(committed);
+  const RevMaterialResponse at_k2 = exact.evaluate(k2, true);
+  ASSERT_TRUE(at_k2.converged);
+  const auto forced = [&](int flow_iterations) {
+    RevMaterialPoint point(p.sample, r.basis, r.radius, without_static_state(flow_iterations));
+    std::stringstream in(committed.str());
+    point.load(in);
+    return point;
+  };
+
+  // Without a flow budget the point has no answer (the macro step is cut back).
+  {
+    RevMaterialPoint failing = forced(0);
+    const RevMaterialResponse& x = failing.evaluate(k2, true);
+    EXPECT_FALSE(x.converged);
+    EXPECT_FALSE(x.flowing);
+  }
+  // With one it flows from the predictor: not an equilibrium, the constraint held, the tangent
+  // that of the committed equilibrium. A longer flow is nearer an equilibrium; with enough
+  // evaluations it ends at the static state the relaxation (the same descent, then Newton)
+  // finds. (That is another equilibrium than Newton's from the predictor: the stress differs
+  // from at_k2 by 0.36 %.)
+  coupling::RevMaterialParameters relaxing = periodic();
+  relaxing.max_grain_move = 1e-14;
+  relaxing.max_substeps = 1;
+  RevMaterialPoint relaxed_point(p.sample, r.basis, r.radius, relaxing);
+  {
+    std::stringstream in(committed.str());
+    relaxed_point.load(in);
+  }
+  const RevMaterialResponse relaxed = relaxed_point.evaluate(k2, true);
+  ASSERT_TRUE(relaxed.converged);
+  ASSERT_EQ(relaxed.path, coupling::RevSolvePath::relaxed);
+  double last_residual = 0;
+  for (const int n : {20, 200, 2000}) {
+    SCOPED_TRACE(n);
+    RevMaterialPoint point = forced(n);
+    const RevMaterialResponse x = point.evaluate(k2, true);
+    EXPECT_TRUE(x.flowing);
+    EXPECT_FALSE(x.converged);
+    EXPECT_FALSE(x.quasi_static);
+    EXPECT_EQ(x.path, coupling::RevSolvePath::flowing);
+    EXPECT_EQ(x.average.status, coupling::RevStatus::ok);
+    EXPECT_LT(point.constraint_violation(), 1e-12);
+    EXPECT_EQ(x.tangent, at_k1.tangent);
+    if (n > 20) {
+      EXPECT_LT(x.newton_residual, 1e-2 * last_residual);
+    }
+    last_residual = x.newton_residual;
+    if (n == 2000) {
+      EXPECT_LT(stress_difference(x, relaxed), 1e-8);
+    } else {
+      EXPECT_GT(stress_difference(x, relaxed), 1e-5);
+    }
+    // A deterministic function of the kinematics: asked again, the same answer to the bit.
+    point.revert();
+    EXPECT_EQ(point.evaluate(k2, true).average.stress, x.average.stress);
+  }
+
+  // A committed flowing state keeps answering with the last equilibrium's tangent, and it
+  // continues bit-identically from a save and a load (the tangent is part of the state).
+  RevMaterialPoint point = forced(200);
+  point.evaluate(k2, true);
+  point.commit();
+  std::stringstream saved;
+  point.save(saved);
+  RevMaterialPoint restored = forced(200);
+  restored.load(saved);
+  const CosseratKinematics k3 = scaled(k1, 3.0);
+  const RevMaterialResponse a = point.evaluate(k3, true);
+  const RevMaterialResponse& b = restored.evaluate(k3, true);
+  EXPECT_TRUE(a.flowing);
+  EXPECT_EQ(a.tangent, at_k1.tangent);
+  EXPECT_EQ(b.tangent, a.tangent);
+  EXPECT_EQ(b.average.stress, a.average.stress);
+  EXPECT_EQ(b.average.couple_stress, a.average.couple_stress);
+
+  coupling::RevMaterialParameters bad = without_static_state(-1);
+  EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, bad), std::invalid_argument);
+}
+
+// Flowing from the source state, before any equilibrium was accepted: there is no tangent to
+// answer with (NaN), and the point fails in FE2 (dem_rev_model.h).
+TEST(RevMaterialPointFlow, FromTheSourceStateThereIsNoTangent) {
+  const auto& p = test::relaxed_packing();
+  const test::Rev5 r = test::central_rev5();
+  RevMaterialPoint point(p.sample, r.basis, r.radius, without_static_state(200));
+  const RevMaterialResponse& x = point.evaluate(mixed_increment(p.mean_diameter), true);
+  EXPECT_TRUE(x.flowing);
+  EXPECT_FALSE(x.tangent.allFinite());
+}
