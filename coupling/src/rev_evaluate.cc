@@ -233,10 +233,9 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
       const double quasi = params_.quasi_static_tolerance;
-      response_.newton_iterations +=
-          solver->descend(q, b, params_.flow_iterations,
-                          quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance,
-                          quasi > 0 ? reference_force_ : 0.0);
+      response_.newton_iterations += solver->descend(
+          q, b, params_.flow_iterations, quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance,
+          quasi > 0 ? reference_force_ : 0.0);
       Eigen::VectorXd at = q;
       const micro::StaticSolverReport rep = solver->linearize(at, b);
       record(rep);
@@ -303,6 +302,5 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   }
   return response_;
 }
-
 
 } // namespace cosmic::coupling

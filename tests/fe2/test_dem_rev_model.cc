@@ -2,7 +2,7 @@
 // driven directly (bit for bit, on 1 and 2 threads), the tangent passes the macro model's
 // finite-difference check, the prestress at zero strain is the confining pressure with the
 // rim-half stress (and not with the seed's), a blown-up REV is a ConstitutiveFailure that
-// leaves no trace, and bad entries are refused by name.
+// leaves no trace, so is an increment above the limit, and bad entries are refused by name.
 #include "common/relaxed_packing.h"
 
 #include <cosmic/fe2/dem_rev_model.h>
@@ -153,6 +153,36 @@ TEST(DemRevModel, BlowUpIsAConstitutiveFailureThatLeavesNoTrace) {
   m.evaluate(inputs(x, 0, -1e-4, 0), again);
   EXPECT_EQ(first.stress[0], again.stress[0]);
   EXPECT_EQ(first.dstress_dstrain[1], again.dstress_dstrain[1]);
+}
+
+// A point asked a strain increment above `Max strain increment` fails at once, naming the
+// limit, without searching (the REV's trial state is not touched: the next evaluation within the
+// limit answers as if the refused one had not happened).
+TEST(DemRevModel, MaxStrainIncrementFailsAPointWithoutASearch) {
+  const micro::Sample& s = *source();
+  const auto x = at(s.position(micro::central_grain(s)), 2);
+  auto reference = model(1, coupling::RevStressDefinition::rim_half, 1e-9);
+  reference.initialize(x);
+  macro::ConstitutiveOutputs expected, out;
+  expected.resize(2);
+  out.resize(2);
+  reference.evaluate(inputs(x, 0, -1e-4, 0), expected);
+  fe2::DemRevModel m;
+  coupling::RevMaterialParameters p;
+  p.stress = coupling::RevStressDefinition::rim_half;
+  m.set_parameters(5, p, 1, 1e-3);
+  m.set_source(source(), micro::Vec2(0, 0));
+  m.initialize(x);
+  try {
+    m.evaluate(inputs(x, 0, -2e-3, 0), out);
+    FAIL() << "an increment of 2e-3 passed a limit of 1e-3";
+  } catch (const macro::ConstitutiveFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("Max strain increment"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(m.last_statistics().newton_iterations, 0u);
+  m.evaluate(inputs(x, 0, -1e-4, 0), out);
+  EXPECT_EQ(out.stress[0], expected.stress[0]);
+  EXPECT_EQ(out.dstress_dstrain[1], expected.dstress_dstrain[1]);
 }
 
 TEST(DemRevModel, RefusesBadEntriesByName) {

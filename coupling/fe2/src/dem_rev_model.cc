@@ -102,6 +102,12 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "equilibrium) and the tangent of its last accepted equilibrium, as the "
                     "peers' REVs answer after a fixed number of DEM steps (docs/method.md 6.4), "
                     ">= 0; 0: the point fails and the step is cut back.");
+  prm.declare_entry("Max strain increment", "0", P::Double(),
+                    "A point asked a strain increment from its committed state whose largest "
+                    "component (|dgamma_ij|, |dkappa_j| times the mean grain diameter) exceeds "
+                    "this fails at once, without a search (the macro Newton halves the "
+                    "correction or cuts the step back): an iterate thrown far by a near-singular "
+                    "tangent otherwise costs every REV its longest searches, >= 0; 0: no limit.");
   prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
                     "A relaxed REV whose largest force on a free grain is at most this fraction "
                     "of the larger of its mean contact force and that of the consolidated state, "
@@ -146,17 +152,20 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.descent_stall_ratio >= 0 && r.descent_stall_ratio < 1, "Descent stall ratio",
         "must be in [0, 1)");
   r.descend_from_relaxed = prm.get_bool("Descend from relaxed");
+  max_strain_increment_ = prm.get_double("Max strain increment");
+  check(max_strain_increment_ >= 0, "Max strain increment", "must be >= 0");
   r.flow_iterations = prm.get_integer("Flow iterations");
   check(r.flow_iterations >= 0, "Flow iterations", "must be >= 0");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
-  set_parameters(n, r, threads);
+  set_parameters(n, r, threads, max_strain_increment_);
 }
 
 void DemRevModel::set_parameters(int rev_size, const coupling::RevMaterialParameters& rev,
-                                 int threads) {
+                                 int threads, double max_strain_increment) {
+  max_strain_increment_ = max_strain_increment;
   rev_size_ = rev_size;
   rev_ = rev;
   threads_ = threads;
@@ -243,7 +252,15 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
         k.strain(i, j) = in.strain[q][i][j];
     }
     std::string why;
+    const auto& c = points_[q].committed_kinematics();
+    const double increment =
+        std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
+                 (k.curvature - c.curvature).cwiseAbs().maxCoeff() * points_[q].mean_diameter());
     try {
+      if (max_strain_increment_ > 0 && increment > max_strain_increment_)
+        throw std::runtime_error("strain increment " + std::to_string(increment) +
+                                 " from the committed state exceeds Max strain increment " +
+                                 std::to_string(max_strain_increment_));
       responses_[q] = points_[q].evaluate(k, true);
       const auto& r = responses_[q];
       if (!r.converged && !r.flowing)
@@ -263,7 +280,6 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     }
     if (!why.empty()) {
       std::ostringstream os;
-      const auto& c = points_[q].committed_kinematics();
       os << "REV at quadrature point " << q << " (" << in.position[q][0] << ", "
          << in.position[q][1] << ") m, basis grain " << basis_[q] << ", gamma (11 12 21 22) "
          << in.strain[q][0][0] << ' ' << in.strain[q][0][1] << ' ' << in.strain[q][1][0] << ' '

@@ -45,8 +45,9 @@ public:
   /// The consolidated specimen and the shift from the macro frame to its frame. Must be
   /// called before initialize().
   void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset);
-  /// Sets the parameters directly (tests and tools).
-  void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads);
+  /// Sets the parameters directly (tests and tools); `max_strain_increment` as the entry.
+  void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads,
+                      double max_strain_increment = 0);
 
   /// Refuses: the REVs need the points' positions.
   void initialize(std::size_t n_points) override;
@@ -88,6 +89,7 @@ private:
   std::vector<coupling::RevMaterialResponse> responses_;
   RevStatistics statistics_, totals_;
   std::size_t affine_fallback_points_ = 0;
+  double max_strain_increment_ = 0; ///< `Max strain increment` (0: none)
 };
 
 } // namespace cosmic::fe2
