@@ -37,12 +37,13 @@ macro::ConstitutiveInputs inputs(const std::vector<macro::Point<2>>& x, double g
   return in;
 }
 
-fe2::DemRevModel model(int threads, coupling::RevStressDefinition stress, double tolerance) {
+fe2::DemRevModel model(int threads, coupling::RevStressDefinition stress, double tolerance,
+                       double max_strain_increment = 0) {
   fe2::DemRevModel m;
   coupling::RevMaterialParameters p;
   p.stress = stress;
   p.newton.tolerance = tolerance;
-  m.set_parameters(5, p, threads);
+  m.set_parameters(5, p, threads, max_strain_increment);
   m.set_source(source(), micro::Vec2(0, 0));
   return m;
 }
@@ -159,30 +160,26 @@ TEST(DemRevModel, BlowUpIsAConstitutiveFailureThatLeavesNoTrace) {
 // limit, without searching (the REV's trial state is not touched: the next evaluation within the
 // limit answers as if the refused one had not happened).
 TEST(DemRevModel, MaxStrainIncrementFailsAPointWithoutASearch) {
-  const micro::Sample& s = *source();
-  const auto x = at(s.position(micro::central_grain(s)), 2);
+  const auto x = at(source()->position(micro::central_grain(*source())), 2);
+  std::vector<macro::ConstitutiveOutputs> out(2);
+  for (auto& o : out)
+    o.resize(2);
+  const macro::ConstitutiveOutputs& expected = out[0];
   auto reference = model(1, coupling::RevStressDefinition::rim_half, 1e-9);
   reference.initialize(x);
-  macro::ConstitutiveOutputs expected, out;
-  expected.resize(2);
-  out.resize(2);
-  reference.evaluate(inputs(x, 0, -1e-4, 0), expected);
-  fe2::DemRevModel m;
-  coupling::RevMaterialParameters p;
-  p.stress = coupling::RevStressDefinition::rim_half;
-  m.set_parameters(5, p, 1, 1e-3);
-  m.set_source(source(), micro::Vec2(0, 0));
+  reference.evaluate(inputs(x, 0, -1e-4, 0), out[0]);
+  auto m = model(1, coupling::RevStressDefinition::rim_half, 1e-9, 1e-3);
   m.initialize(x);
   try {
-    m.evaluate(inputs(x, 0, -2e-3, 0), out);
+    m.evaluate(inputs(x, 0, -2e-3, 0), out[1]);
     FAIL() << "an increment of 2e-3 passed a limit of 1e-3";
   } catch (const macro::ConstitutiveFailure& e) {
     EXPECT_NE(std::string(e.what()).find("Max strain increment"), std::string::npos) << e.what();
   }
   EXPECT_EQ(m.last_statistics().newton_iterations, 0u);
-  m.evaluate(inputs(x, 0, -1e-4, 0), out);
-  EXPECT_EQ(out.stress[0], expected.stress[0]);
-  EXPECT_EQ(out.dstress_dstrain[1], expected.dstress_dstrain[1]);
+  m.evaluate(inputs(x, 0, -1e-4, 0), out[1]);
+  EXPECT_EQ(out[1].stress[0], expected.stress[0]);
+  EXPECT_EQ(out[1].dstress_dstrain[1], expected.dstress_dstrain[1]);
 }
 
 TEST(DemRevModel, RefusesBadEntriesByName) {
