@@ -21,6 +21,11 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   std::optional<micro::StaticEquilibrium> solver;
   if (params_.solver == RevSolver::newton)
     solver.emplace(contacts_, constraints_, mean_diameter_, params_.newton);
+  // The descent's stopping test (both descents below): 1e-3 of the quasi-static tolerance
+  // against the larger of the mean and the consolidated contact force, or Newton's tolerance.
+  const double quasi = params_.quasi_static_tolerance;
+  const double descent_tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
+  const double descent_reference = quasi > 0 ? reference_force_ : 0.0;
   // The last static solve's report, as the response gives it.
   const auto record = [&](const micro::StaticSolverReport& rep) {
     response_.newton_residual = rep.residual_ratio;
@@ -44,7 +49,6 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   // quasi-static tolerance is kept if Newton cannot polish it.
   const auto try_relaxed = [&](Eigen::VectorXd& q) {
     const Eigen::VectorXd b = constraint_values(k);
-    const double quasi = params_.quasi_static_tolerance;
     // The symmetric part's pivots are a sufficient test (the contact law is not conservative):
     // a state the descent rests at is stable if the stiffness' eigenvalues are.
     const auto spectrally_stable = [&] {
@@ -70,14 +74,12 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       // soft valley; a saddle it may converge to is refused (unstable) and the descent goes on.
       // A descent that comes to rest on a saddle (forces within the tolerance, the stiffness
       // unstable) is moved off it along its unstable mode and goes on, up to twice.
-      const double tolerance = quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance;
-      const double reference = quasi > 0 ? reference_force_ : 0.0;
       for (int escape = 0;; ++escape) {
         bool stable = false;
         double last_residual = std::numeric_limits<double>::infinity();
         for (int left = params_.max_descent_iterations; left > 0;) {
           const int chunk = std::min(left, params_.descent_newton_interval);
-          const int taken = solver->descend(q, b, chunk, tolerance, reference);
+          const int taken = solver->descend(q, b, chunk, descent_tolerance, descent_reference);
           response_.newton_iterations += taken;
           left -= taken;
           if (taken < chunk || left == 0)
@@ -232,10 +234,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       const Eigen::VectorXd b = constraint_values(k);
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
-      const double quasi = params_.quasi_static_tolerance;
-      response_.newton_iterations += solver->descend(
-          q, b, params_.flow_iterations, quasi > 0 ? 1e-3 * quasi : params_.newton.tolerance,
-          quasi > 0 ? reference_force_ : 0.0);
+      response_.newton_iterations +=
+          solver->descend(q, b, params_.flow_iterations, descent_tolerance, descent_reference);
       Eigen::VectorXd at = q;
       const micro::StaticSolverReport rep = solver->linearize(at, b);
       record(rep);

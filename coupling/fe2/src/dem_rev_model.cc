@@ -253,11 +253,13 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     }
     std::string why;
     const auto& c = points_[q].committed_kinematics();
-    const double increment =
-        std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
-                 (k.curvature - c.curvature).cwiseAbs().maxCoeff() * points_[q].mean_diameter());
     try {
-      if (max_strain_increment_ > 0 && increment > max_strain_increment_)
+      const double increment = max_strain_increment_ > 0
+                                   ? std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
+                                              (k.curvature - c.curvature).cwiseAbs().maxCoeff() *
+                                                  points_[q].mean_diameter())
+                                   : 0.0;
+      if (increment > max_strain_increment_ && max_strain_increment_ > 0)
         throw std::runtime_error("strain increment " + std::to_string(increment) +
                                  " from the committed state exceeds Max strain increment " +
                                  std::to_string(max_strain_increment_));
