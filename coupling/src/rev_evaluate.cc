@@ -144,6 +144,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.converged = true;
     }
   };
+  // The bounded flow is on (item 4 of docs/method.md 6.4), and the committed state flows.
+  const bool flow = params_.boundary != RevBoundary::affine &&
+                    params_.relaxation == RevRelaxation::descent && params_.flow_iterations > 0;
+  const bool flows_on = flow && committed_flowing_;
   try {
     if (params_.solver == RevSolver::newton && committed_equilibrium_ &&
         k.strain == committed_kinematics_.strain &&
@@ -158,6 +162,13 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.path = RevSolvePath::committed;
       response_.converged = true;
       at_newton_equilibrium = true;
+    } else if (params_.solver == RevSolver::newton && flows_on) {
+      // The committed state flows: the static chain has just found no state near it, so
+      // Newton from the predictor only, then the flow below.
+      Eigen::VectorXd q = contacts_.configuration(committed_);
+      predict(q, committed_kinematics_, k);
+      try_newton(q, RevSolvePath::newton);
+      response_.fallback = !at_newton_equilibrium;
     } else if (params_.solver == RevSolver::newton) {
       // Predictor: the committed state moved by the affine motion of the increment.
       Eigen::VectorXd q = contacts_.configuration(committed_);
@@ -220,8 +231,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         }
       }
     }
-    if (!at_newton_equilibrium && params_.boundary != RevBoundary::affine &&
-        params_.relaxation == RevRelaxation::descent && params_.flow_iterations > 0) {
+    if (!at_newton_equilibrium && flow) {
       // No acceptable static state: the REV flows. Its state after a fixed number of descent
       // evaluations from the predictor answers (a deterministic function of k, as the macro
       // Newton needs), with the tangent of the last accepted equilibrium (docs/method.md 6.4).
@@ -236,13 +246,31 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       predict(q, committed_kinematics_, k);
       response_.newton_iterations +=
           solver->descend(q, b, params_.flow_iterations, descent_tolerance, descent_reference);
-      Eigen::VectorXd at = q;
-      const micro::StaticSolverReport rep = solver->linearize(at, b);
-      record(rep);
-      response_.quasi_static = false;
-      response_.flowing = true;
-      response_.path = RevSolvePath::flowing;
-      apply(trial_, q);
+      // An REV that flowed before: Newton from where the flow ends, as the full chain's
+      // descents are polished; a stable equilibrium there ends the flow.
+      if (flows_on) {
+        Eigen::VectorXd polished = q;
+        micro::StaticSolverReport rep;
+        if (newton(polished, k, *solver, rep)) {
+          response_.newton_iterations += rep.iterations;
+          record(rep);
+          apply(trial_, polished);
+          response_.path = RevSolvePath::relaxed;
+          response_.converged = true;
+          at_newton_equilibrium = true;
+        } else {
+          response_.newton_iterations += rep.iterations;
+        }
+      }
+      if (!at_newton_equilibrium) {
+        Eigen::VectorXd at = q;
+        const micro::StaticSolverReport rep = solver->linearize(at, b);
+        record(rep);
+        response_.quasi_static = false;
+        response_.flowing = true;
+        response_.path = RevSolvePath::flowing;
+        apply(trial_, q);
+      }
     }
     if (!at_newton_equilibrium && params_.boundary == RevBoundary::affine) {
       response_.steps = drive(trial_, committed_kinematics_, k, response_.unbalanced_force_ratio,
@@ -274,6 +302,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   has_trial_ = true;
   trial_equilibrium_ = at_newton_equilibrium;
   trial_quasi_static_ = response_.quasi_static;
+  trial_flowing_ = response_.flowing;
   response_.average = average(trial_);
   trial_tangent_.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (tangent && at_newton_equilibrium) {

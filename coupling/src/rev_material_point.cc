@@ -337,6 +337,7 @@ void RevMaterialPoint::commit() {
   committed_kinematics_ = trial_kinematics_;
   committed_equilibrium_ = trial_equilibrium_;
   committed_quasi_static_ = trial_quasi_static_;
+  committed_flowing_ = trial_flowing_;
   committed_tangent_ = trial_tangent_;
   has_trial_ = false;
   relaxed_valid_ = false;
@@ -349,6 +350,7 @@ void RevMaterialPoint::revert() {
   trial_kinematics_ = committed_kinematics_;
   trial_equilibrium_ = committed_equilibrium_;
   trial_quasi_static_ = committed_quasi_static_;
+  trial_flowing_ = committed_flowing_;
   trial_tangent_ = committed_tangent_;
 }
 

@@ -11,7 +11,8 @@ namespace cosmic::coupling {
 
 namespace {
 constexpr char magic[9] = "COSMREV1";
-// 2: with the kind of the committed equilibrium; 3: with its tangent (read: 2 and 3).
+// 2: with the kind of the committed equilibrium; 3: with its tangent and whether it flows (read:
+// 2 and 3).
 constexpr std::uint32_t version = 3;
 } // namespace
 
@@ -19,7 +20,8 @@ void RevMaterialPoint::save(std::ostream& os) const {
   micro::binary::put_header(os, magic, version);
   micro::binary::put(os, committed_kinematics_.strain);
   micro::binary::put(os, committed_kinematics_.curvature);
-  const std::uint8_t kind = (committed_equilibrium_ ? 1 : 0) | (committed_quasi_static_ ? 2 : 0);
+  const std::uint8_t kind = (committed_equilibrium_ ? 1 : 0) | (committed_quasi_static_ ? 2 : 0) |
+                            (committed_flowing_ ? 4 : 0);
   micro::binary::put(os, kind);
   micro::binary::put(os, committed_tangent_);
   committed_.save(os);
@@ -45,6 +47,7 @@ void RevMaterialPoint::load(std::istream& is) {
   committed_kinematics_ = k;
   committed_equilibrium_ = (kind & 1) != 0;
   committed_quasi_static_ = (kind & 2) != 0;
+  committed_flowing_ = (kind & 4) != 0;
   committed_tangent_ = tangent;
   revert();
 }

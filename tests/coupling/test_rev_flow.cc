@@ -155,3 +155,47 @@ TEST(RevMaterialPointFlow, FromTheSourceStateThereIsNoTangent) {
   EXPECT_TRUE(x.flowing);
   EXPECT_FALSE(x.tangent.allFinite());
 }
+
+// An REV whose committed state flows skips the static chain: Newton from the predictor, then
+// the flow, then Newton from where the flow ends. Here Newton may move no grain by more than
+// 1e-6 mean diameters, so that it fails from the predictor and succeeds only from a flow long
+// enough to end next to the static state: the REV is back in equilibrium, with its own
+// condensed tangent, after no more evaluations than the flow and two Newton solves, and
+// without substeps (substeps = 1: the increment in one).
+TEST(RevMaterialPointFlow, AFlowingRevReturnsToEquilibriumByNewtonFromTheEndOfItsFlow) {
+  const auto& p = test::relaxed_packing();
+  const test::Rev5 r = test::central_rev5();
+  const CosseratKinematics k1 = mixed_increment(p.mean_diameter), k2 = scaled(k1, 2.0),
+                           k3 = scaled(k1, 3.0);
+  // Committed: the equilibrium at k1, then a flowing state at k2.
+  RevMaterialPoint source(p.sample, r.basis, r.radius, periodic());
+  ASSERT_TRUE(source.evaluate(k1, true).converged);
+  source.commit();
+  std::stringstream at_k1;
+  source.save(at_k1);
+  RevMaterialPoint forced(p.sample, r.basis, r.radius, without_static_state(200));
+  forced.load(at_k1);
+  ASSERT_TRUE(forced.evaluate(k2, true).flowing);
+  forced.commit();
+  std::stringstream flowing;
+  forced.save(flowing);
+
+  coupling::RevMaterialParameters near = periodic();
+  near.max_grain_move = 1e-6;
+  near.flow_iterations = 2000;
+  RevMaterialPoint point(p.sample, r.basis, r.radius, near);
+  point.load(flowing);
+  const RevMaterialResponse x = point.evaluate(k3, true);
+  EXPECT_TRUE(x.converged);
+  EXPECT_FALSE(x.flowing);
+  EXPECT_EQ(x.path, coupling::RevSolvePath::relaxed);
+  EXPECT_EQ(x.substeps, 1);
+  EXPECT_TRUE(x.condensed_tangent);
+  EXPECT_LT(point.constraint_violation(), 1e-12);
+  EXPECT_LE(x.newton_iterations, near.flow_iterations + 2 * near.newton.max_iterations);
+  point.commit();
+  // Committed in equilibrium again: the committed kinematics are answered by that state.
+  const RevMaterialResponse& again = point.evaluate(k3, true);
+  EXPECT_EQ(again.path, coupling::RevSolvePath::committed);
+  EXPECT_EQ(again.average.stress, x.average.stress);
+}

@@ -165,7 +165,9 @@ struct RevMaterialParameters {
   /// tangent of its last accepted equilibrium (response.flowing; docs/method.md 6.4), as the
   /// peers' REVs answer after a fixed number of DEM steps. An REV that flows before it has
   /// accepted any equilibrium (from the source state) has no such tangent: NaN, the point
-  /// fails. >= 0; 0: the point fails instead of flowing.
+  /// fails. >= 0; 0: the point fails instead of flowing. An REV whose committed state flows
+  /// tries Newton from the predictor only, then flows, and Newton from where the flow ends
+  /// takes it back to equilibrium if it converges to a stable state.
   int flow_iterations = 0;
   /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
   /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
@@ -301,6 +303,9 @@ private:
   /// the committed state itself (saved with it).
   bool trial_equilibrium_ = false, committed_equilibrium_ = false;
   bool trial_quasi_static_ = false, committed_quasi_static_ = false;
+  /// The trial (committed) state flows (response.flowing): its next increment skips the static
+  /// chain but Newton from the predictor (docs/method.md 6.4, item 4). Saved with the state.
+  bool trial_flowing_ = false, committed_flowing_ = false;
   /// The condensed tangent of the trial (committed) state if it is an accepted equilibrium, the
   /// tangent it answered with if it flows (that of the last equilibrium); NaN if none was
   /// computed (a flowing REV then condenses the committed equilibrium's, and has none if it has
