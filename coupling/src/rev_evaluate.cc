@@ -251,15 +251,13 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       if (flows_on) {
         Eigen::VectorXd polished = q;
         micro::StaticSolverReport rep;
-        if (newton(polished, k, *solver, rep)) {
-          response_.newton_iterations += rep.iterations;
+        at_newton_equilibrium = newton(polished, k, *solver, rep);
+        response_.newton_iterations += rep.iterations;
+        if (at_newton_equilibrium) {
           record(rep);
           apply(trial_, polished);
           response_.path = RevSolvePath::relaxed;
           response_.converged = true;
-          at_newton_equilibrium = true;
-        } else {
-          response_.newton_iterations += rep.iterations;
         }
       }
       if (!at_newton_equilibrium) {

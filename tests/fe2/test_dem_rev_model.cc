@@ -177,6 +177,13 @@ TEST(DemRevModel, MaxStrainIncrementFailsAPointWithoutASearch) {
     EXPECT_NE(std::string(e.what()).find("Max strain increment"), std::string::npos) << e.what();
   }
   EXPECT_EQ(m.last_statistics().newton_iterations, 0u);
+  // Nor is any other point searched: the first point is asked a small increment, the second
+  // the one over the limit.
+  macro::ConstitutiveInputs mixed = inputs(x, 0, -2e-3, 0);
+  mixed.strain[0] = inputs(x, 0, -1e-4, 0).strain[0];
+  EXPECT_THROW(m.evaluate(mixed, out[1]), macro::ConstitutiveFailure);
+  EXPECT_EQ(m.last_statistics().newton_iterations, 0u);
+  m.revert();
   m.evaluate(inputs(x, 0, -1e-4, 0), out[1]);
   EXPECT_EQ(out[1].stress[0], expected.stress[0]);
   EXPECT_EQ(out[1].dstress_dstrain[1], expected.dstress_dstrain[1]);

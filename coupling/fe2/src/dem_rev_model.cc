@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <sstream>
@@ -240,30 +241,58 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     throw std::logic_error("DemRevModel::evaluate: " + std::to_string(in.size()) + " inputs for " +
                            std::to_string(n) + " points");
   const auto t0 = std::chrono::steady_clock::now();
-  std::string failure;
-  double slowest = 0;
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest)
-  for (std::size_t q = 0; q < n; ++q) {
-    const auto tq = std::chrono::steady_clock::now();
+  const auto kinematics = [&](std::size_t q) {
     coupling::CosseratKinematics k;
     for (int i = 0; i < 2; ++i) {
       k.curvature(i) = in.curvature[q][i];
       for (int j = 0; j < 2; ++j)
         k.strain(i, j) = in.strain[q][i][j];
     }
-    std::string why;
+    return k;
+  };
+  // The failure of point q, naming it, its kinematics and their committed ones.
+  const auto describe = [&](std::size_t q, const std::string& why) {
     const auto& c = points_[q].committed_kinematics();
+    std::ostringstream os;
+    os << "REV at quadrature point " << q << " (" << in.position[q][0] << ", " << in.position[q][1]
+       << ") m, basis grain " << basis_[q] << ", gamma (11 12 21 22) " << in.strain[q][0][0] << ' '
+       << in.strain[q][0][1] << ' ' << in.strain[q][1][0] << ' ' << in.strain[q][1][1] << " from "
+       << c.strain(0, 0) << ' ' << c.strain(0, 1) << ' ' << c.strain(1, 0) << ' ' << c.strain(1, 1)
+       << ": " << why;
+    return os.str();
+  };
+  // A point asked more than the limit fails the evaluation before any REV searches: the
+  // iterate is one the step will be cut back from.
+  if (max_strain_increment_ > 0) {
+    for (std::size_t q = 0; q < n; ++q) {
+      const coupling::CosseratKinematics k = kinematics(q);
+      const auto& c = points_[q].committed_kinematics();
+      const double increment =
+          std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
+                   (k.curvature - c.curvature).cwiseAbs().maxCoeff() * points_[q].mean_diameter());
+      if (increment > max_strain_increment_) {
+        statistics_ = RevStatistics{};
+        throw macro::ConstitutiveFailure(
+            describe(q, "strain increment " + std::to_string(increment) +
+                            " from the committed state exceeds Max strain increment " +
+                            std::to_string(max_strain_increment_)));
+      }
+    }
+  }
+  std::string failure;
+  // After a failure the rest of the points are not searched: the step is cut back.
+  std::atomic<bool> failed{false};
+  double slowest = 0;
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest)
+  for (std::size_t q = 0; q < n; ++q) {
+    if (failed.load(std::memory_order_relaxed)) {
+      responses_[q] = coupling::RevMaterialResponse{};
+      continue;
+    }
+    const auto tq = std::chrono::steady_clock::now();
+    std::string why;
     try {
-      const double increment = max_strain_increment_ > 0
-                                   ? std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
-                                              (k.curvature - c.curvature).cwiseAbs().maxCoeff() *
-                                                  points_[q].mean_diameter())
-                                   : 0.0;
-      if (increment > max_strain_increment_ && max_strain_increment_ > 0)
-        throw std::runtime_error("strain increment " + std::to_string(increment) +
-                                 " from the committed state exceeds Max strain increment " +
-                                 std::to_string(max_strain_increment_));
-      responses_[q] = points_[q].evaluate(k, true);
+      responses_[q] = points_[q].evaluate(kinematics(q), true);
       const auto& r = responses_[q];
       if (!r.converged && !r.flowing)
         why = "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
@@ -281,15 +310,11 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
       why = e.what();
     }
     if (!why.empty()) {
-      std::ostringstream os;
-      os << "REV at quadrature point " << q << " (" << in.position[q][0] << ", "
-         << in.position[q][1] << ") m, basis grain " << basis_[q] << ", gamma (11 12 21 22) "
-         << in.strain[q][0][0] << ' ' << in.strain[q][0][1] << ' ' << in.strain[q][1][0] << ' '
-         << in.strain[q][1][1] << " from " << c.strain(0, 0) << ' ' << c.strain(0, 1) << ' '
-         << c.strain(1, 0) << ' ' << c.strain(1, 1) << ": " << why;
+      failed.store(true, std::memory_order_relaxed);
+      const std::string message = describe(q, why);
 #pragma omp critical(dem_rev_failure)
       if (failure.empty())
-        failure = os.str();
+        failure = message;
     }
     slowest = std::max(
         slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count());
