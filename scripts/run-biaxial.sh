@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# The main job: installs the dependencies, builds, runs the pure-DEM biaxial test on its shipped
-# default input (apps/dem/dem_biaxial.prm), and draws the stress-strain curve and the grain
-# rotations after the first shear bands.
+# The pure-DEM reference of the main job: installs the dependencies, builds, runs the pure-DEM
+# biaxial test on its shipped default input (apps/dem/dem_biaxial.prm), and draws the
+# stress-strain curve and the grain rotations after the first shear bands.
 #
 # Usage: scripts/run-biaxial.sh [file.prm] [dem_biaxial options, e.g. --overwrite --threads 2]
 # Results: output/dem_biaxial/ (or the prm's 'Output/Directory'); see README.md.

@@ -38,7 +38,7 @@ set_tests_properties(app.fe2_biaxial.small_fields PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
 # The small run with the periodic REV constraint P, the inertial descent and quasi-static
-# states, as in fe2_biaxial_periodic.prm (1 rank): confined first row, compressed later rows
+# states, as in the main job fe2_biaxial.prm (1 rank): confined first row, compressed later rows
 # (the 1-rank file is compared with itself).
 file(WRITE ${work}/periodic.prm "include ${small}\nsubsection Material model\n subsection Dem rev\n  set Boundary constraint = periodic\n  set Relaxation = descent\n  set Quasi-static tolerance = 1e-4\n end\nend\nsubsection Output\n set Directory = output/fe2_small_periodic\nend\n")
 add_test(NAME app.fe2_biaxial.small_periodic
