@@ -12,6 +12,7 @@ add_library(cosmic_macro SHARED
   src/load_stepping.cc
   src/output_files.cc
   src/cosserat_problem.cc
+  src/cosserat_newton.cc
   src/nodal_values.cc
   src/biaxial_scenario.cc
   src/exact_solution_scenario.cc

@@ -1,0 +1,209 @@
+// CosseratProblem::solve_step: the Newton loop of one load step (docs/macro.md): the line
+// search and its fallback, the stall bound and the return to the best iterate, the limit on
+// corrections, and the early cutbacks (divergence, no progress).
+#include "cosmic/macro/cosserat_problem.h"
+
+#include <cmath>
+#include <deal.II/lac/petsc_vector.h>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+namespace cosmic::macro {
+
+using namespace dealii;
+
+NewtonResult CosseratProblem::solve_step(double t) {
+  current_load_ = t;
+  make_constraints(t);
+  solution_ = converged_solution_;
+  solution_ghosted_ = solution_;
+  make_increment_constraints();
+  // Rates of the viscous regularization are taken over this step's pseudo-time increment.
+  const double dt = (t - converged_load_) * scenario_.strain_per_load_factor();
+  viscous_modulus_ = newton_.viscosity > 0 && dt > 0 ? newton_.viscosity / dt : 0.0;
+  interpolate_kinematics(committed_strain_, committed_curvature_);
+
+  NewtonResult result;
+  double r0 = 0, last_correction = 0, step_change = 0, first_correction = 0;
+  PETScWrappers::MPI::Vector change(owned_, comm_), base(owned_, comm_), best(owned_, comm_);
+  double best_residual = std::numeric_limits<double>::infinity();
+  bool returned_to_best = false; // once per step (stall_to_best)
+  bool assembled = false;        // by the line search, at the iterate it accepted
+  // The model and the system at solution_ for Newton iteration k; false (and the failure
+  // recorded) on a ConstitutiveFailure.
+  const auto evaluate_and_assemble = [&](unsigned int k, const AffineConstraints<double>& c) {
+    std::string failure;
+    if (!evaluate_model(failure)) {
+      result.failure =
+          "constitutive failure in Newton iteration " + std::to_string(k) + ": " + failure;
+      return false;
+    }
+    assemble_system(true, c);
+    return true;
+  };
+  for (unsigned int k = 0;; ++k) {
+    // Iteration 0 linearises about the converged state and carries the increment of the
+    // boundary values in its constraints; r0 then measures the whole load increment.
+    const auto& constraints = k == 0 ? increment_constraints_ : zero_constraints_;
+    if (!assembled && !evaluate_and_assemble(k, constraints))
+      return result;
+    assembled = false;
+    const double r = residual_.l2_norm();
+    if (k == 0)
+      r0 = result.initial_residual = r;
+    result.final_residual = r;
+    result.residuals.push_back(r);
+    if (verbose_)
+      pcout_ << "    Newton " << std::setw(2) << k << ": |R| = " << std::scientific
+             << std::setprecision(3) << r << ", |du| = " << last_correction << std::defaultfloat
+             << '\n';
+    if (!std::isfinite(r)) {
+      result.failure = "residual is not finite in Newton iteration " + std::to_string(k);
+      return result;
+    }
+    const bool tiny = r <= newton_.absolute_residual;
+    if (k == 0 && tiny) {
+      result.converged = true;
+      return result;
+    }
+    if (k > 0) {
+      const bool linear = r <= newton_.linear_tolerance * r0;
+      const bool residual_ok = r <= newton_.residual_tolerance * r0;
+      const bool increment_ok = last_correction <= newton_.increment_tolerance * step_change;
+      // Stalled: two iterations have not halved |R| (a cycle, or a crawl at a jump).
+      const bool stalled = k >= 3 && r > 0.5 * result.residuals[k - 2];
+      if (tiny || linear || (residual_ok && increment_ok) ||
+          (stalled && r <= newton_.stall_residual)) {
+        result.converged = true;
+        result.stalled = !(tiny || linear || (residual_ok && increment_ok));
+        result.iterations = k;
+        return result;
+      }
+      if (r < best_residual) {
+        best_residual = r;
+        best = solution_;
+      }
+      // Past a jump, or out of iterations: back to the best iterate if it was acceptable.
+      if (newton_.stall_to_best && !returned_to_best && best_residual <= newton_.stall_residual &&
+          (stalled || k == newton_.max_iterations || r > newton_.divergence_factor * r0)) {
+        returned_to_best = true;
+        solution_ = best;
+        solution_ghosted_ = solution_;
+        if (!evaluate_and_assemble(k + 1, zero_constraints_))
+          return result;
+        const double rb = residual_.l2_norm();
+        if (verbose_)
+          pcout_ << "    back to the best iterate of the step (|R| was " << std::scientific
+                 << std::setprecision(3) << best_residual << ")" << std::defaultfloat << '\n';
+        if (rb <= newton_.stall_residual) {
+          result.residuals.push_back(rb);
+          result.final_residual = rb;
+          result.converged = true;
+          result.stalled = true;
+          result.iterations = k + 1;
+          return result;
+        }
+        // The REVs answer otherwise there now: Newton goes on from it, if it has iterations left.
+        if (k < newton_.max_iterations) {
+          assembled = true;
+          last_correction = 0;
+          change = solution_;
+          change -= converged_solution_;
+          step_change = change.l2_norm();
+          continue;
+        }
+      }
+      if (newton_.progress_iterations > 0 && k == newton_.progress_iterations &&
+          best_residual > 0.5 * r0) {
+        std::ostringstream s;
+        s << "no progress: |R| above |R_0| / 2 after " << k << " iterations (best " << best_residual
+          << ", |R_0| = " << r0 << ")";
+        result.failure = s.str();
+        return result;
+      }
+      if (r > newton_.divergence_factor * r0) {
+        result.failure = "Newton diverged: |R| grew from " + std::to_string(r0) + " to " +
+                         std::to_string(r) + " in " + std::to_string(k) + " iterations";
+        return result;
+      }
+    }
+    if (k == newton_.max_iterations) {
+      std::ostringstream s;
+      s << "Newton did not converge in " << k << " iterations (|R| = " << r << ", |R_0| = " << r0
+        << ")";
+      result.failure = s.str();
+      return result;
+    }
+    try {
+      result.linear_iterations += solve_linear_system(constraints);
+    } catch (const std::exception& e) {
+      result.failure = std::string("linear solver failed: ") + e.what();
+      return result;
+    }
+    // The trust region: no later correction larger than the first (times the ratio).
+    const double norm = increment_.l2_norm();
+    if (k == 0) {
+      first_correction = norm;
+    } else if (newton_.max_correction_ratio > 0 &&
+               norm > newton_.max_correction_ratio * first_correction && norm > 0) {
+      increment_ *= newton_.max_correction_ratio * first_correction / norm;
+      ++result.limited_corrections;
+      if (verbose_)
+        pcout_ << "    correction limited from " << std::scientific << std::setprecision(3) << norm
+               << " to " << newton_.max_correction_ratio * first_correction << std::defaultfloat
+               << '\n';
+    }
+    // Backtracking on |R| from the second iteration on (the first carries the boundary values
+    // and is taken whole): halve the correction while it does not lower the residual or the
+    // model fails at it.
+    base = solution_;
+    double alpha = 1;
+    bool full_usable = false; // the model answered the whole correction with a finite |R|
+    for (unsigned int cut = 0;; ++cut) {
+      solution_ = base;
+      solution_.add(alpha, increment_);
+      solution_ghosted_ = solution_;
+      if (k == 0 || newton_.line_search_steps == 0)
+        break;
+      // A correction at which the model fails is halved like one that raises |R| (the macro
+      // tangent can be poor where REVs rearrange); only the last cut fails the step.
+      if (!evaluate_and_assemble(k + 1, zero_constraints_)) {
+        if (cut == newton_.line_search_steps)
+          return result;
+        result.failure.clear();
+        alpha *= 0.5;
+        ++result.line_search_cuts;
+        continue;
+      }
+      assembled = true;
+      const double r_new = residual_.l2_norm();
+      if (cut == 0)
+        full_usable = std::isfinite(r_new);
+      if (std::isfinite(r_new) && r_new < (1 - 1e-4 * alpha) * r)
+        break;
+      if (cut == newton_.line_search_steps) {
+        // No halving lowers |R|. The smallest correction leaves the iterate almost where it
+        // was, and the next iteration asks nearly the same correction again; with the full
+        // fallback the whole correction is taken instead, to move past the REVs' jumps.
+        if (newton_.line_search_full_fallback && full_usable && alpha < 1) {
+          alpha = 1;
+          solution_ = base;
+          solution_.add(alpha, increment_);
+          solution_ghosted_ = solution_;
+          if (!evaluate_and_assemble(k + 1, zero_constraints_))
+            return result;
+        }
+        break;
+      }
+      alpha *= 0.5;
+      ++result.line_search_cuts;
+    }
+    last_correction = alpha * increment_.l2_norm();
+    change = solution_;
+    change -= converged_solution_;
+    step_change = change.l2_norm();
+  }
+}
+
+} // namespace cosmic::macro
