@@ -4,6 +4,8 @@
 // bounded flow of an REV that has no static state (P and T).
 #include "rev_evaluate.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cosmic/coupling/rev_material_point.h>
 #include <limits>
 #include <optional>
@@ -232,9 +234,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       }
     }
     if (!at_newton_equilibrium && flow) {
-      // No acceptable static state: the REV flows. Its state after a fixed number of descent
-      // evaluations from the predictor answers (a deterministic function of k, as the macro
-      // Newton needs), with the tangent of the last accepted equilibrium (docs/method.md 6.4).
+      // No acceptable static state: the REV flows. Its state after a number of descent
+      // evaluations from the predictor answers (fixed, or with flow_strain in proportion to
+      // the increment: a deterministic function of k, as the macro Newton needs), with the
+      // tangent of the last accepted equilibrium (docs/method.md 6.4).
       // An equilibrium committed without its tangent (none was asked, or a version 2 load).
       if (tangent && !committed_tangent_.allFinite() && committed_equilibrium_) {
         Eigen::VectorXd qc = contacts_.configuration(committed_);
@@ -244,11 +247,19 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       const Eigen::VectorXd b = constraint_values(k);
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
-      response_.newton_iterations +=
-          solver->descend(q, b, params_.flow_iterations, descent_tolerance, descent_reference);
+      int budget = params_.flow_iterations;
+      if (params_.flow_strain > 0) {
+        const double delta = std::max(
+            (k.strain - committed_kinematics_.strain).cwiseAbs().maxCoeff(),
+            (k.curvature - committed_kinematics_.curvature).cwiseAbs().maxCoeff() * mean_diameter_);
+        budget = static_cast<int>(std::lround(budget * std::min(1.0, delta / params_.flow_strain)));
+      }
+      if (budget > 0)
+        response_.newton_iterations +=
+            solver->descend(q, b, budget, descent_tolerance, descent_reference);
       // An REV that flowed before: Newton from where the flow ends, as the full chain's
       // descents are polished; a stable equilibrium there ends the flow.
-      if (flows_on) {
+      if (flows_on && budget > 0) {
         Eigen::VectorXd polished = q;
         micro::StaticSolverReport rep;
         at_newton_equilibrium = newton(polished, k, *solver, rep);

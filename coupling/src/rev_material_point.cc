@@ -74,6 +74,7 @@ RevMaterialPoint::RevMaterialPoint(const micro::Sample& source, int basis, doubl
   check(params_.descent_newton_interval >= 1, "descent_newton_interval must be >= 1");
   check(params_.max_saddle_escapes >= 0, "max_saddle_escapes must be >= 0");
   check(params_.flow_iterations >= 0, "flow_iterations must be >= 0");
+  check(params_.flow_strain >= 0, "flow_strain must be >= 0");
   check(params_.quasi_static_tolerance >= 0.0, "quasi_static_tolerance must be >= 0");
   check(params_.descent_stall_ratio >= 0.0 && params_.descent_stall_ratio < 1.0,
         "descent_stall_ratio must be in [0, 1)");

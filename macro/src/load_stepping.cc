@@ -64,16 +64,27 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
       throw LoadPathFailure("initial state (load factor 0) failed: " + r.failure);
     report(0.0, r, cutbacks, dt);
   }
+  unsigned int small_steps = 0; // accepted in a row below small_increment (not checkpointed)
   while (t < 1.0 - 1e-12) {
     ++step;
     unsigned int cutbacks = 0;
     dt = std::min(dt, 1.0 - t);
     const NewtonResult r = attempt(t + dt, cutbacks);
+    const double taken = dt;
     t += dt;
     if (1.0 - t < 1e-12)
       t = 1.0;
     dt = std::min(2 * dt, nominal);
     report(t, r, cutbacks, dt);
+    small_steps = taken < params.small_increment * nominal && t < 1.0 ? small_steps + 1 : 0;
+    if (params.max_small_steps > 0 && small_steps >= params.max_small_steps) {
+      std::ostringstream s;
+      s << "the load path stagnates: steps " << step - small_steps + 1 << "-" << step
+        << " (to load factor " << t << ") were each below " << params.small_increment
+        << " of the nominal increment " << nominal
+        << " ('Load stepping/Max small steps' = " << params.max_small_steps << ")";
+      throw LoadPathFailure(s.str());
+    }
   }
 }
 

@@ -150,6 +150,13 @@ void LoadSteppingParameters::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("Max cutbacks", "8", Patterns::Integer(0, 50),
                     "A failed step is halved and retried at most this many times in a row "
                     "before the run stops with an error [-].");
+  prm.declare_entry("Small increment", "0.05", Patterns::Double(0, 1),
+                    "An accepted step whose load increment is below this fraction of the "
+                    "nominal one is small (see Max small steps) [-].");
+  prm.declare_entry("Max small steps", "0", Patterns::Integer(0, 100000),
+                    "The run stops with an error, naming the step, after this many small steps "
+                    "in a row: a load path that stagnates (every step cut back to a sliver of "
+                    "the nominal one) would otherwise go on for ever. 0: never [-].");
   prm.leave_subsection();
 }
 
@@ -157,6 +164,8 @@ void LoadSteppingParameters::parse_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Load stepping");
   n_steps = prm.get_integer("Number of load steps");
   max_cutbacks = prm.get_integer("Max cutbacks");
+  small_increment = prm.get_double("Small increment");
+  max_small_steps = prm.get_integer("Max small steps");
   prm.leave_subsection();
 }
 

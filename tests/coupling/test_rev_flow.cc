@@ -51,6 +51,32 @@ double stress_difference(const RevMaterialResponse& a, const RevMaterialResponse
   return (a.average.stress - b.average.stress).norm() / b.average.stress.norm();
 }
 
+/// The committed state of a point that accepted the equilibrium at k1 and then flowed (200
+/// evaluations, every static solve failing) at k2, as save() writes it, and that flow's answer.
+struct FlowingState {
+  std::string saved;
+  RevMaterialResponse response;
+};
+FlowingState flowing_at(const CosseratKinematics& k1, const CosseratKinematics& k2) {
+  const auto& p = test::relaxed_packing();
+  const test::Rev5 r = test::central_rev5();
+  RevMaterialPoint source(p.sample, r.basis, r.radius, periodic());
+  EXPECT_TRUE(source.evaluate(k1, true).converged);
+  source.commit();
+  std::stringstream at_k1;
+  source.save(at_k1);
+  RevMaterialPoint forced(p.sample, r.basis, r.radius, without_static_state(200));
+  forced.load(at_k1);
+  FlowingState f;
+  f.response = forced.evaluate(k2, true);
+  EXPECT_TRUE(f.response.flowing);
+  forced.commit();
+  std::stringstream out;
+  forced.save(out);
+  f.saved = out.str();
+  return f;
+}
+
 } // namespace
 
 TEST(RevMaterialPointFlow, AnRevWithoutAStaticStateAnswersWithItsBoundedFlow) {
@@ -168,17 +194,7 @@ TEST(RevMaterialPointFlow, AFlowingRevReturnsToEquilibriumByNewtonFromTheEndOfIt
   const CosseratKinematics k1 = mixed_increment(p.mean_diameter), k2 = scaled(k1, 2.0),
                            k3 = scaled(k1, 3.0);
   // Committed: the equilibrium at k1, then a flowing state at k2.
-  RevMaterialPoint source(p.sample, r.basis, r.radius, periodic());
-  ASSERT_TRUE(source.evaluate(k1, true).converged);
-  source.commit();
-  std::stringstream at_k1;
-  source.save(at_k1);
-  RevMaterialPoint forced(p.sample, r.basis, r.radius, without_static_state(200));
-  forced.load(at_k1);
-  ASSERT_TRUE(forced.evaluate(k2, true).flowing);
-  forced.commit();
-  std::stringstream flowing;
-  forced.save(flowing);
+  std::stringstream flowing(flowing_at(k1, k2).saved);
 
   coupling::RevMaterialParameters near = periodic();
   near.max_grain_move = 1e-6;
@@ -198,4 +214,50 @@ TEST(RevMaterialPointFlow, AFlowingRevReturnsToEquilibriumByNewtonFromTheEndOfIt
   const RevMaterialResponse& again = point.evaluate(k3, true);
   EXPECT_EQ(again.path, coupling::RevSolvePath::committed);
   EXPECT_EQ(again.average.stress, x.average.stress);
+}
+
+// With a flow strain the flow's budget is in proportion to the increment asked: at its
+// committed kinematics a flowing REV answers its committed state (so that the first iteration
+// of a macro step sees the residual the last step converged to), and asked a tenth of the
+// flow strain it flows a tenth of the evaluations, the same state as a flow of that budget.
+TEST(RevMaterialPointFlow, WithAFlowStrainTheFlowIsInProportionToTheIncrement) {
+  const auto& p = test::relaxed_packing();
+  const test::Rev5 r = test::central_rev5();
+  const CosseratKinematics k1 = mixed_increment(p.mean_diameter), k2 = scaled(k1, 2.0),
+                           k3 = scaled(k1, 3.0);
+  const FlowingState state = flowing_at(k1, k2);
+  const RevMaterialResponse& committed = state.response;
+  const auto load = [&](int flow_iterations, double flow_strain) {
+    coupling::RevMaterialParameters params = without_static_state(flow_iterations);
+    params.flow_strain = flow_strain;
+    RevMaterialPoint point(p.sample, r.basis, r.radius, params);
+    std::stringstream in(state.saved);
+    point.load(in);
+    return point;
+  };
+  const double delta =
+      std::max((k3.strain - k2.strain).cwiseAbs().maxCoeff(),
+               (k3.curvature - k2.curvature).cwiseAbs().maxCoeff() * p.mean_diameter);
+  ASSERT_GT(delta, 0);
+
+  RevMaterialPoint point = load(200, 10 * delta);
+  const RevMaterialResponse at_committed = point.evaluate(k2, true);
+  EXPECT_TRUE(at_committed.flowing);
+  EXPECT_EQ(at_committed.average.stress, committed.average.stress);
+  EXPECT_EQ(at_committed.average.couple_stress, committed.average.couple_stress);
+  EXPECT_EQ(at_committed.tangent, committed.tangent);
+  point.revert();
+  const RevMaterialResponse tenth = point.evaluate(k3, true);
+  EXPECT_TRUE(tenth.flowing);
+  RevMaterialPoint twenty = load(20, 0);
+  const RevMaterialResponse& fixed = twenty.evaluate(k3, true);
+  EXPECT_EQ(tenth.average.stress, fixed.average.stress);
+  // Without the flow strain the same REV flows its whole budget there: another state.
+  RevMaterialPoint whole = load(200, 0);
+  EXPECT_GT(stress_difference(whole.evaluate(k3, true), tenth), 1e-6);
+  EXPECT_GT(stress_difference(whole.evaluate(k2, true), committed), 1e-6);
+
+  coupling::RevMaterialParameters bad = without_static_state(200);
+  bad.flow_strain = -1;
+  EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, bad), std::invalid_argument);
 }

@@ -98,17 +98,30 @@ BiaxialSpecimen smooth_specimen() {
   bp.platen_displacement = -0.02; // eps22 = -0.01, homogeneous
   return bp;
 }
+
+/// The smooth specimen in one load step that must be cut back to a quarter: a full step
+/// (|dgamma| ~ 0.012) fails the model's limit of 0.003, up to 5 halvings.
+struct CutBackRun {
+  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
+  BiaxialScenario scenario{smooth_specimen()};
+  IncrementLimitedModel model{law, 0.003};
+  CosseratProblem problem{MPI_COMM_WORLD, scenario, model, {2, 1}, {}, {}, 0, false};
+  LoadSteppingParameters steps;
+  CutBackRun() {
+    problem.setup();
+    steps.n_steps = 1;
+    steps.max_cutbacks = 5;
+  }
+};
 } // namespace
 
 TEST(MacroSolver, CutbackRecoversAndHistorySurvivesRejectedSteps) {
-  const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
-  BiaxialScenario scenario(smooth_specimen());
-  IncrementLimitedModel model(law, 0.003); // a full step (|dgamma| ~ 0.012) must fail
-  CosseratProblem problem(MPI_COMM_WORLD, scenario, model, {2, 1}, {}, {}, 0, false);
-  problem.setup();
-  LoadSteppingParameters steps;
-  steps.n_steps = 1;
-  steps.max_cutbacks = 5;
+  CutBackRun run;
+  const auto& law = run.law;
+  const auto& scenario = run.scenario;
+  auto& model = run.model;
+  auto& problem = run.problem;
+  auto& steps = run.steps;
   unsigned int total_cutbacks = 0, accepted = 0;
   double last_t = -1;
   run_load_path(problem, steps, false, [&](const LoadStepInfo& info) {
@@ -517,4 +530,31 @@ TEST(MacroSolver, MaxCorrectionRatioKeepsLaterCorrectionsWithinTheFirst) {
   EXPECT_EQ(failures, 0u);
   EXPECT_GE(limited.limited_corrections, 1u);
   EXPECT_NEAR(T22, expected, 1e-6 * std::abs(expected));
+}
+
+// A load path whose every step must be cut back to a quarter of the nominal increment: with
+// a quarter counted as small, the run stops after Max small steps of them in a row, naming
+// the rule, with those steps accepted; without the rule it runs through
+// (CutbackRecoversAndHistorySurvivesRejectedSteps).
+TEST(MacroSolver, MaxSmallStepsStopsAStagnatingLoadPath) {
+  CutBackRun run;
+  auto& model = run.model;
+  auto& problem = run.problem;
+  auto& steps = run.steps;
+  steps.small_increment = 0.3;
+  steps.max_small_steps = 2;
+  unsigned int accepted = 0;
+  double last_t = 0;
+  try {
+    run_load_path(problem, steps, false, [&](const LoadStepInfo& info) {
+      ++accepted;
+      last_t = info.load_factor;
+    });
+    FAIL() << "expected the run to stop";
+  } catch (const LoadPathFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("Max small steps"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(accepted, 2u);
+  EXPECT_LT(last_t, 1.0);
+  EXPECT_EQ(model.committed_increments.size(), accepted);
 }

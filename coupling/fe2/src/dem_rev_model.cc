@@ -103,12 +103,20 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "equilibrium) and the tangent of its last accepted equilibrium, as the "
                     "peers' REVs answer after a fixed number of DEM steps (docs/method.md 6.4), "
                     ">= 0; 0: the point fails and the step is cut back.");
-  prm.declare_entry("Max strain increment", "0", P::Double(),
-                    "A point asked a strain increment from its committed state whose largest "
-                    "component (|dgamma_ij|, |dkappa_j| times the mean grain diameter) exceeds "
-                    "this fails at once, without a search (the macro Newton halves the "
-                    "correction or cuts the step back): an iterate thrown far by a near-singular "
-                    "tangent otherwise costs every REV its longest searches, >= 0; 0: no limit.");
+  prm.declare_entry("Flow strain", "0", P::Double(),
+                    "With Flow iterations: a flowing REV asked a strain increment from its "
+                    "committed state whose largest component (|dgamma_ij|, |dkappa_j| times the "
+                    "mean grain diameter) is delta flows Flow iterations times min(1, delta / "
+                    "this) evaluations: at its committed kinematics it answers its committed "
+                    "state, and a cut-back step flows less (docs/method.md 6.4), >= 0; 0: always "
+                    "Flow iterations.");
+  prm.declare_entry(
+      "Max strain increment", "0", P::Double(),
+      "A point asked a strain increment from its committed state whose largest "
+      "component (|dgamma_ij|, |dkappa_j| times the mean grain diameter) exceeds "
+      "this fails the evaluation before any REV searches (the macro Newton halves "
+      "the correction or cuts the step back): an iterate thrown far by a near-singular "
+      "tangent otherwise costs every REV its longest searches, >= 0; 0: no limit.");
   prm.declare_entry("Quasi-static tolerance", "0", P::Double(),
                     "A relaxed REV whose largest force on a free grain is at most this fraction "
                     "of the larger of its mean contact force and that of the consolidated state, "
@@ -157,6 +165,8 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(max_strain_increment_ >= 0, "Max strain increment", "must be >= 0");
   r.flow_iterations = prm.get_integer("Flow iterations");
   check(r.flow_iterations >= 0, "Flow iterations", "must be >= 0");
+  r.flow_strain = prm.get_double("Flow strain");
+  check(r.flow_strain >= 0, "Flow strain", "must be >= 0");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");

@@ -169,6 +169,13 @@ struct RevMaterialParameters {
   /// tries Newton from the predictor only, then flows, and Newton from where the flow ends
   /// takes it back to equilibrium if it converges to a stable state.
   int flow_iterations = 0;
+  /// The flow's budget scales with the increment asked: an REV asked a strain increment from
+  /// its committed state whose largest component (|dgamma_ij|, |dkappa_j| times the mean
+  /// diameter) is delta flows round(flow_iterations min(1, delta / flow_strain)) evaluations,
+  /// so that at its committed kinematics it answers its committed state, and a smaller step
+  /// flows less (a flow per unit of strain, as a viscous REV's). >= 0; 0: always
+  /// flow_iterations.
+  double flow_strain = 0;
   /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
   /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
   /// mean diameters along its unstable mode (micro::StaticEquilibrium::leave_saddle) and

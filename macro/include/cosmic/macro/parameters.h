@@ -64,6 +64,10 @@ struct LinearSolverParameters {
 struct LoadSteppingParameters {
   unsigned int n_steps = 10;
   unsigned int max_cutbacks = 8; ///< halvings of one step before the run is abandoned
+  /// A stagnating load path stops the run: after max_small_steps accepted steps in a row
+  /// whose increment is below small_increment times the nominal one (0: never).
+  double small_increment = 0.05;
+  unsigned int max_small_steps = 0;
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
 };
