@@ -183,6 +183,7 @@ TEST(DemRevModel, MaxStrainIncrementFailsAPointWithoutASearch) {
   mixed.strain[0] = inputs(x, 0, -1e-4, 0).strain[0];
   EXPECT_THROW(m.evaluate(mixed, out[1]), macro::ConstitutiveFailure);
   EXPECT_EQ(m.last_statistics().newton_iterations, 0u);
+  EXPECT_EQ(m.last_statistics().evaluations, 0u);
   m.revert();
   m.evaluate(inputs(x, 0, -1e-4, 0), out[1]);
   EXPECT_EQ(out[1].stress[0], expected.stress[0]);

@@ -293,13 +293,16 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   // After a failure the rest of the points are not searched: the step is cut back.
   std::atomic<bool> failed{false};
   double slowest = 0;
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest)
+  std::size_t evaluated = 0; // the points searched (not skipped after a failure)
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest) \
+    reduction(+ : evaluated)
   for (std::size_t q = 0; q < n; ++q) {
     if (failed.load(std::memory_order_relaxed)) {
       responses_[q] = coupling::RevMaterialResponse{};
       continue;
     }
     const auto tq = std::chrono::steady_clock::now();
+    ++evaluated;
     std::string why;
     try {
       responses_[q] = points_[q].evaluate(kinematics(q), true);
@@ -330,7 +333,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
         slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count());
   }
   statistics_ = RevStatistics{};
-  statistics_.evaluations = n;
+  statistics_.evaluations = evaluated;
   for (const auto& r : responses_) {
     statistics_.newton_iterations += r.newton_iterations;
     statistics_.fallbacks += r.fallback;
