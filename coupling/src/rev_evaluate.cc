@@ -248,12 +248,9 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       Eigen::VectorXd q = contacts_.configuration(committed_);
       predict(q, committed_kinematics_, k);
       int budget = params_.flow_iterations;
-      if (params_.flow_strain > 0) {
-        const double delta = std::max(
-            (k.strain - committed_kinematics_.strain).cwiseAbs().maxCoeff(),
-            (k.curvature - committed_kinematics_.curvature).cwiseAbs().maxCoeff() * mean_diameter_);
-        budget = static_cast<int>(std::lround(budget * std::min(1.0, delta / params_.flow_strain)));
-      }
+      if (params_.flow_strain > 0)
+        budget = static_cast<int>(
+            std::lround(budget * std::min(1.0, strain_increment(k) / params_.flow_strain)));
       if (budget > 0)
         response_.newton_iterations +=
             solver->descend(q, b, budget, descent_tolerance, descent_reference);

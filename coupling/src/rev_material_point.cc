@@ -331,6 +331,12 @@ Eigen::Matrix<double, 6, 1> RevMaterialPoint::components(const RevResult& r) {
   return c;
 }
 
+double RevMaterialPoint::strain_increment(const CosseratKinematics& k) const {
+  return std::max((k.strain - committed_kinematics_.strain).cwiseAbs().maxCoeff(),
+                  (k.curvature - committed_kinematics_.curvature).cwiseAbs().maxCoeff() *
+                      mean_diameter_);
+}
+
 void RevMaterialPoint::commit() {
   if (!has_trial_)
     throw std::logic_error("RevMaterialPoint::commit: no trial state (call evaluate first)");

@@ -275,11 +275,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   // iterate is one the step will be cut back from.
   if (max_strain_increment_ > 0) {
     for (std::size_t q = 0; q < n; ++q) {
-      const coupling::CosseratKinematics k = kinematics(q);
-      const auto& c = points_[q].committed_kinematics();
-      const double increment =
-          std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
-                   (k.curvature - c.curvature).cwiseAbs().maxCoeff() * points_[q].mean_diameter());
+      const double increment = points_[q].strain_increment(kinematics(q));
       if (increment > max_strain_increment_) {
         statistics_ = RevStatistics{};
         throw macro::ConstitutiveFailure(

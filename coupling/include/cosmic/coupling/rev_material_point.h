@@ -273,6 +273,9 @@ public:
   double constraint_violation() const;
   int boundary_particles() const { return static_cast<int>(boundary_.size()); }
   double mean_diameter() const { return mean_diameter_; }
+  /// The largest component of the increment from the committed kinematics to k: |dgamma_ij|
+  /// and |dkappa_j| times the mean diameter (flow_strain, and FE2's Max strain increment).
+  double strain_increment(const CosseratKinematics& k) const;
   const CosseratKinematics& committed_kinematics() const { return committed_kinematics_; }
   const micro::Sample& committed_state() const { return committed_; }
   const micro::Sample& trial_state() const { return trial_; }
