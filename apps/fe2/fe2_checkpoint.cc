@@ -129,9 +129,13 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
                           const fe2::DemRevModel* revs, const Fe2RunRecord& record) {
   const MPI_Comm comm = problem.communicator();
   std::ostringstream nodal(std::ios::binary), points(std::ios::binary);
-  const auto values = problem.owned_nodal_values();
-  nodal.write(reinterpret_cast<const char*>(values.data()),
-              static_cast<std::streamsize>(values.size() * sizeof(values[0])));
+  const auto write_records = [](std::ostream& os, const std::vector<std::array<double, 4>>& v) {
+    os.write(reinterpret_cast<const char*>(v.data()),
+             static_cast<std::streamsize>(v.size() * sizeof(v[0])));
+  };
+  std::ostringstream step(std::ios::binary);
+  write_records(nodal, problem.owned_nodal_values());
+  write_records(step, problem.owned_step_increment());
   const std::size_t n_local = revs ? revs->size() : 0;
   for (std::size_t q = 0; q < n_local; ++q) {
     const auto& x = problem.point_inputs().position[q];
@@ -142,6 +146,7 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
     put_text(points, state.str());
   }
   const auto all_nodal = gather(comm, nodal.str());
+  const auto all_step = gather(comm, step.str());
   const auto all_points = gather(comm, points.str());
   const auto n_points = dealii::Utilities::MPI::sum<std::uint64_t>(n_local, comm);
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -156,13 +161,20 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
         put(os, t);
         put_text(os, file);
       }
-      std::string nodal_bytes;
-      for (const auto& piece : all_nodal)
-        nodal_bytes += piece;
-      put_text(os, nodal_bytes);
+      const auto joined = [](const std::vector<std::string>& pieces) {
+        std::string all;
+        for (const auto& piece : pieces)
+          all += piece;
+        return all;
+      };
+      put_text(os, joined(all_nodal));
       put(os, n_points);
       for (const auto& piece : all_points)
         os.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+      // The last step's increment (the extrapolated predictor's); files without it restart
+      // with a constant first step.
+      put_text(os, joined(all_step));
+      put(os, problem.step_load_increment());
     });
   MPI_Barrier(comm); // the file is complete before any rank goes on (and may stop)
 }
@@ -194,16 +206,20 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
       get(is, t, "field index");
       record.pvd.emplace_back(t, get_text(is, "field index"));
     }
-    const std::string nodal = get_text(is, "solution");
-    if (nodal.size() % sizeof(std::array<double, 4>) != 0)
-      throw std::runtime_error("solution records of " + std::to_string(nodal.size()) + " bytes");
-    std::vector<std::array<double, 4>> values(nodal.size() / sizeof(std::array<double, 4>));
-    std::memcpy(values.data(), nodal.data(), nodal.size());
-    if (values.size() != problem.n_dofs())
-      throw std::runtime_error("it holds " + std::to_string(values.size()) +
-                               " solution values, this mesh has " +
-                               std::to_string(problem.n_dofs()) + " DoFs");
-    problem.set_nodal_values(values, record.path.load_factor);
+    const auto records = [&](const char* what) {
+      const std::string bytes = get_text(is, what);
+      if (bytes.size() % sizeof(std::array<double, 4>) != 0)
+        throw std::runtime_error(std::string(what) + " records of " + std::to_string(bytes.size()) +
+                                 " bytes");
+      std::vector<std::array<double, 4>> values(bytes.size() / sizeof(std::array<double, 4>));
+      std::memcpy(values.data(), bytes.data(), bytes.size());
+      if (values.size() != problem.n_dofs())
+        throw std::runtime_error("it holds " + std::to_string(values.size()) + " " + what +
+                                 " values, this mesh has " + std::to_string(problem.n_dofs()) +
+                                 " DoFs");
+      return values;
+    };
+    problem.set_nodal_values(records("solution"), record.path.load_factor);
     get(is, n_points, "REV count");
     for (std::uint64_t i = 0; i < n_points; ++i) {
       double x = 0, y = 0;
@@ -211,8 +227,14 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
       get(is, y, "REV position");
       states[key(x, y)] = get_text(is, "REV state");
     }
+    if (is.peek() != std::char_traits<char>::eof()) {
+      const auto increment = records("step increment");
+      double load_increment = 0;
+      get(is, load_increment, "step increment");
+      problem.set_step_increment(increment, load_increment);
+    }
     if (is.peek() != std::char_traits<char>::eof())
-      throw std::runtime_error("trailing bytes after the REV states");
+      throw std::runtime_error("trailing bytes after the step increment");
   } catch (const std::runtime_error& e) {
     throw fail(e.what());
   }

@@ -1,11 +1,12 @@
 #pragma once
 // The checkpoint of fe2_biaxial (<Output/Directory>/checkpoint.bin): the converged macro
-// solution by support point, every REV's committed state by quadrature-point position, the
-// load path and the tables written so far. Keyed by positions, not by rank or DoF numbers,
-// so a run checkpointed on N ranks continues on any number of ranks. The file is checked
-// (micro/checked_file.h: magic, version, size, CRC-32) and carries the parameters it was
-// written with; a restart with other parameters is refused naming the first differing entry,
-// unless the differences are solver controls and they are allowed (--change-controls).
+// solution and the last step's increment of it by support point, every REV's committed state
+// by quadrature-point position, the load path and the tables written so far. Keyed by positions,
+// not by rank or DoF numbers, so a run checkpointed on N ranks continues on any number of ranks.
+// The file is checked (micro/checked_file.h: magic, version, size, CRC-32) and carries the
+// parameters it was written with; a restart with other parameters is refused naming the first
+// differing entry, unless the differences are solver controls and they are allowed
+// (--change-controls).
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/load_stepping.h"
 

@@ -15,7 +15,7 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
                          const fe2::DemRevModel* rev_model, double pressure)
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,viscous_rms,newton_iterations,cutbacks,"
-         "line_search_cuts,residual,stalled,"
+         "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
          "rev_seconds,rev_load_imbalance,rev_flowing\n";
   newton_csv_ = "step,iteration,residual\n";
@@ -110,10 +110,10 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ',' << r.viscous_rms << ','
       << info.newton.iterations << ',' << info.cutbacks << ',' << info.newton.line_search_cuts
       << ',' << std::setprecision(6) << info.newton.final_residual << ',' << info.newton.stalled
-      << std::setprecision(12) << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ','
-      << r.rev_fallbacks << ',' << r.rev_quasi_static << ',' << r.rev_dem_steps << ','
-      << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing
-      << '\n';
+      << ',' << info.newton.extrapolated << std::setprecision(12) << ',' << r.rev_evaluations << ','
+      << r.rev_newton_iterations << ',' << r.rev_fallbacks << ',' << r.rev_quasi_static << ','
+      << r.rev_dem_steps << ',' << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance
+      << ',' << r.rev_flowing << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

@@ -42,16 +42,53 @@ NewtonResult CosseratProblem::solve_step(double t) {
     assemble_system(true, c);
     return true;
   };
+  bool predicted = false;    // iteration 0 starts from the extrapolated predictor
+  double predicted_norm = 0; // |the predictor's change of the solution|
   for (unsigned int k = 0;; ++k) {
     // Iteration 0 linearises about the converged state and carries the increment of the
     // boundary values in its constraints; r0 then measures the whole load increment.
-    const auto& constraints = k == 0 ? increment_constraints_ : zero_constraints_;
-    if (!assembled && !evaluate_and_assemble(k, constraints))
+    const AffineConstraints<double>* constraints =
+        k == 0 ? &increment_constraints_ : &zero_constraints_;
+    if (!assembled && !evaluate_and_assemble(k, *constraints))
       return result;
     assembled = false;
-    const double r = residual_.l2_norm();
+    double r = residual_.l2_norm();
     if (k == 0)
       r0 = result.initial_residual = r;
+    if (k == 0 && newton_.extrapolate && previous_load_increment_ > 0 && t > converged_load_ &&
+        std::isfinite(r) && r > newton_.absolute_residual) {
+      // The extrapolated predictor: the last step's increment scaled to this one. It already
+      // satisfies the boundary values of t (they are linear in t), which distribute() makes
+      // exact. Taken if the model answers it with a smaller |R| than the constant start.
+      const double ratio = (t - converged_load_) / previous_load_increment_;
+      solution_.add(ratio, previous_increment_);
+      constraints_.distribute(solution_);
+      solution_ghosted_ = solution_;
+      std::string failure;
+      const bool answered = evaluate_model(failure);
+      if (answered)
+        assemble_system(true, zero_constraints_);
+      const double rp = answered ? residual_.l2_norm() : std::numeric_limits<double>::infinity();
+      if (std::isfinite(rp) && rp < r) {
+        predicted = result.extrapolated = true;
+        predicted_norm = ratio * previous_increment_.l2_norm();
+        if (verbose_)
+          pcout_ << "    extrapolated start (the constant start's |R_0| = " << std::scientific
+                 << std::setprecision(3) << r << ")" << std::defaultfloat << '\n';
+        constraints = &zero_constraints_;
+        r = rp;
+      } else {
+        if (verbose_)
+          pcout_ << "    extrapolated start not taken ("
+                 << (answered ? "|R| = " + std::to_string(rp) : failure) << ")\n";
+        // Back to the constant start, its REV states and its system.
+        model_.revert();
+        solution_ = converged_solution_;
+        solution_ghosted_ = solution_;
+        if (!evaluate_and_assemble(k, increment_constraints_))
+          return result;
+      }
+    }
     result.final_residual = r;
     result.residuals.push_back(r);
     if (verbose_)
@@ -136,7 +173,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
       return result;
     }
     try {
-      result.linear_iterations += solve_linear_system(constraints);
+      result.linear_iterations += solve_linear_system(*constraints);
     } catch (const std::exception& e) {
       result.failure = std::string("linear solver failed: ") + e.what();
       return result;
@@ -144,7 +181,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
     // The trust region: no later correction larger than the first (times the ratio).
     const double norm = increment_.l2_norm();
     if (k == 0) {
-      first_correction = norm;
+      // From the extrapolated start, the step's whole change sets the scale.
+      first_correction = std::max(norm, predicted_norm);
     } else if (newton_.max_correction_ratio > 0 &&
                norm > newton_.max_correction_ratio * first_correction && norm > 0) {
       increment_ *= newton_.max_correction_ratio * first_correction / norm;
@@ -155,8 +193,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
                << '\n';
     }
     // Backtracking on |R| from the second iteration on (the first carries the boundary values
-    // and is taken whole): halve the correction while it does not lower the residual or the
-    // model fails at it.
+    // and is taken whole, unless it starts from the extrapolated predictor): halve the correction
+    // while it does not lower the residual or the model fails at it.
     base = solution_;
     double alpha = 1;
     bool full_usable = false; // the model answered the whole correction with a finite |R|
@@ -164,7 +202,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
       solution_ = base;
       solution_.add(alpha, increment_);
       solution_ghosted_ = solution_;
-      if (k == 0 || newton_.line_search_steps == 0)
+      if ((k == 0 && !predicted) || newton_.line_search_steps == 0)
         break;
       // A correction at which the model fails is halved like one that raises |R| (the macro
       // tangent can be poor where REVs rearrange); only the last cut fails the step.

@@ -79,6 +79,7 @@ void CosseratProblem::setup() {
   solution_.reinit(owned_, comm_);
   converged_solution_.reinit(owned_, comm_);
   increment_.reinit(owned_, comm_);
+  previous_increment_.reinit(owned_, comm_);
   solution_ghosted_.reinit(owned_, relevant_, comm_);
 
   // Number the quadrature points of the locally owned cells once; the mesh never changes
@@ -366,6 +367,9 @@ unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double
 
 void CosseratProblem::accept_step() {
   model_.commit();
+  previous_increment_ = solution_;
+  previous_increment_ -= converged_solution_;
+  previous_load_increment_ = current_load_ - converged_load_;
   converged_solution_ = solution_;
   converged_load_ = current_load_;
 }

@@ -33,7 +33,8 @@ std::map<types::global_dof_index, int> components(const DoFHandler<2>& dofs) {
 }
 } // namespace
 
-std::vector<std::array<double, 4>> CosseratProblem::owned_nodal_values() const {
+std::vector<std::array<double, 4>>
+CosseratProblem::owned_records(const PETScWrappers::MPI::Vector& v) const {
   std::map<types::global_dof_index, Point<2>> points;
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, points);
   const auto component = components(dof_handler_);
@@ -41,13 +42,13 @@ std::vector<std::array<double, 4>> CosseratProblem::owned_nodal_values() const {
   records.reserve(owned_.n_elements());
   for (const auto i : owned_) {
     const Point<2>& x = points.at(i);
-    records.push_back({x[0], x[1], double(component.at(i)), converged_solution_(i)});
+    records.push_back({x[0], x[1], double(component.at(i)), v(i)});
   }
   return records;
 }
 
-void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>& records,
-                                       double load_factor) {
+void CosseratProblem::assign_records(const std::vector<std::array<double, 4>>& records,
+                                     PETScWrappers::MPI::Vector& v) const {
   std::map<Key, double> value;
   for (const auto& r : records)
     value[key(r[0], r[1], static_cast<int>(r[2]))] = r[3];
@@ -63,12 +64,33 @@ void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>&
         << x[1] << ") m): the records belong to another mesh or element";
       throw std::runtime_error(s.str());
     }
-    converged_solution_(i) = it->second;
+    v(i) = it->second;
   }
-  converged_solution_.compress(VectorOperation::insert);
+  v.compress(VectorOperation::insert);
+}
+
+std::vector<std::array<double, 4>> CosseratProblem::owned_nodal_values() const {
+  return owned_records(converged_solution_);
+}
+
+void CosseratProblem::set_nodal_values(const std::vector<std::array<double, 4>>& records,
+                                       double load_factor) {
+  assign_records(records, converged_solution_);
   solution_ = converged_solution_;
   solution_ghosted_ = solution_;
   converged_load_ = load_factor;
+  previous_increment_ = 0;
+  previous_load_increment_ = 0;
+}
+
+std::vector<std::array<double, 4>> CosseratProblem::owned_step_increment() const {
+  return owned_records(previous_increment_);
+}
+
+void CosseratProblem::set_step_increment(const std::vector<std::array<double, 4>>& records,
+                                         double load_increment) {
+  assign_records(records, previous_increment_);
+  previous_load_increment_ = load_increment;
 }
 
 } // namespace cosmic::macro

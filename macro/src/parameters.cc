@@ -88,6 +88,15 @@ void NewtonParameters::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("Viscous length", "0", Patterns::Double(0.0, 1e300),
                     "Length l of the viscous couple stress eta l^2 dkappa/dt; 0: the curvature "
                     "is not regularized [m].");
+  prm.declare_entry("Predictor", "constant", Patterns::Selection("constant|extrapolated"),
+                    "The first iterate of a load step: constant (the last accepted solution, "
+                    "with the new boundary values spread by the tangent) | extrapolated (the "
+                    "last accepted solution plus the last accepted step's increment, scaled "
+                    "to this step's; the step's residual at the constant start is still "
+                    "|R_0|, and the extrapolation is taken only if the model answers it with a "
+                    "smaller |R|). With a viscosity the extrapolated start carries the last "
+                    "step's strain rates, so the viscous stress is not lost at the start of "
+                    "every step.");
   prm.leave_subsection();
 }
 
@@ -107,6 +116,7 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   progress_iterations = prm.get_integer("Progress iterations");
   viscosity = prm.get_double("Viscosity");
   viscous_length = prm.get_double("Viscous length");
+  extrapolate = prm.get("Predictor") == "extrapolated";
   prm.leave_subsection();
 }
 

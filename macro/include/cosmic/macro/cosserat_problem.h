@@ -42,6 +42,7 @@ struct NewtonResult {
   double final_residual = 0;
   unsigned int line_search_cuts = 0;    ///< halvings of corrections, summed over the step
   unsigned int limited_corrections = 0; ///< scaled down by NewtonParameters::max_correction_ratio
+  bool extrapolated = false;     ///< started from the extrapolated predictor (NewtonParameters)
   bool stalled = false;          ///< accepted by the stall rule (NewtonParameters::stall_residual)
   std::vector<double> residuals; ///< |R_k| of every iteration k (the rate is visible)
   std::string failure;           ///< why it did not converge (empty if converged)
@@ -93,6 +94,13 @@ public:
   /// load factor @p load_factor (the start of the next step's rates).
   /// Throws std::runtime_error naming the DoF if a locally owned one has no record.
   void set_nodal_values(const std::vector<std::array<double, 4>>& records, double load_factor);
+  /// The last accepted step's increment of the solution, as records like owned_nodal_values(),
+  /// and its increment of the load factor (0: none yet): what the extrapolated predictor
+  /// (NewtonParameters::extrapolate) starts the next step from. For checkpoints.
+  std::vector<std::array<double, 4>> owned_step_increment() const;
+  double step_load_increment() const { return previous_load_increment_; }
+  /// Restores both (after set_nodal_values(), which clears them).
+  void set_step_increment(const std::vector<std::array<double, 4>>& records, double load_increment);
 
   /// The viscous regularization's stress T_v (NewtonParameters::viscosity) at the last
   /// assembly: its volume average (fixed by the boundary's motion: -eta e2 x e2 for the platens'
@@ -136,6 +144,10 @@ private:
   bool evaluate_model(std::string& failure);
   void assemble_system(bool with_matrix, const dealii::AffineConstraints<double>& constraints);
   unsigned int solve_linear_system(const dealii::AffineConstraints<double>& constraints);
+  std::vector<std::array<double, 4>>
+  owned_records(const dealii::PETScWrappers::MPI::Vector& v) const;
+  void assign_records(const std::vector<std::array<double, 4>>& records,
+                      dealii::PETScWrappers::MPI::Vector& v) const;
 
   MPI_Comm comm_;
   const Scenario& scenario_;
@@ -167,6 +179,9 @@ private:
   dealii::PETScWrappers::MPI::Vector solution_ghosted_;
   dealii::PETScWrappers::MPI::Vector converged_solution_; ///< owned, last accepted
   dealii::PETScWrappers::MPI::Vector increment_;          ///< owned
+  /// The last accepted step's change of the solution (owned) and of the load factor (0: none).
+  dealii::PETScWrappers::MPI::Vector previous_increment_;
+  double previous_load_increment_ = 0;
 
   double current_load_ = 0;   ///< load factor of the step being solved
   double converged_load_ = 0; ///< load factor of the last accepted step

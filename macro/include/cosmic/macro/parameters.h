@@ -44,6 +44,9 @@ struct NewtonParameters {
   /// m += eta l^2 dkappa/dt over the step, t = load factor times the scenario's strain scale.
   double viscosity = 0;      ///< eta [Pa]; 0: none
   double viscous_length = 0; ///< l [m]
+  /// The first iterate of a step: the last accepted solution (false), or that plus the last
+  /// accepted step's increment scaled to this step's (true; docs/macro.md).
+  bool extrapolate = false;
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
 };
