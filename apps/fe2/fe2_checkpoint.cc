@@ -15,7 +15,7 @@ namespace cosmic::macro {
 namespace {
 
 constexpr char magic[9] = "COSMFE2C";
-constexpr std::uint32_t version = 1;
+constexpr std::uint32_t version = 2; // 2: the load path's count of small steps
 
 void put_text(std::ostream& os, const std::string& s) {
   micro::binary::put(os, std::vector<char>(s.begin(), s.end()));
@@ -171,8 +171,7 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
       put(os, n_points);
       for (const auto& piece : all_points)
         os.write(piece.data(), static_cast<std::streamsize>(piece.size()));
-      // The last step's increment (the extrapolated predictor's); files without it restart
-      // with a constant first step.
+      // The last step's increment, which the extrapolated predictor starts the next from.
       put_text(os, joined(all_step));
       put(os, problem.step_load_increment());
     });
@@ -227,12 +226,10 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
       get(is, y, "REV position");
       states[key(x, y)] = get_text(is, "REV state");
     }
-    if (is.peek() != std::char_traits<char>::eof()) {
-      const auto increment = records("step increment");
-      double load_increment = 0;
-      get(is, load_increment, "step increment");
-      problem.set_step_increment(increment, load_increment);
-    }
+    const auto increment = records("step increment");
+    double load_increment = 0;
+    get(is, load_increment, "step increment");
+    problem.set_step_increment(increment, load_increment);
     if (is.peek() != std::char_traits<char>::eof())
       throw std::runtime_error("trailing bytes after the step increment");
   } catch (const std::runtime_error& e) {

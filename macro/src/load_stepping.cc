@@ -44,6 +44,7 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     }
   };
 
+  unsigned int small_steps = resume ? resume->small_steps : 0;
   auto report = [&](double t_new, const NewtonResult& r, unsigned int cutbacks, double next) {
     problem.accept_step();
     const double used = clock.wall_time();
@@ -53,7 +54,8 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
         << "  cutbacks " << cutbacks << "  |R| " << std::scientific << std::setprecision(2)
         << r.final_residual << (r.stalled ? " (stalled)" : "") << std::defaultfloat
         << std::setprecision(4) << "  time " << used << " s, left ~" << left << " s\n";
-    on_converged_step(LoadStepInfo{step, t_new, r, cutbacks, LoadPathState{step, t_new, next}});
+    on_converged_step(
+        LoadStepInfo{step, t_new, r, cutbacks, LoadPathState{step, t_new, next, small_steps}});
   };
 
   if (solve_initial_state && !resume) {
@@ -64,7 +66,6 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
       throw LoadPathFailure("initial state (load factor 0) failed: " + r.failure);
     report(0.0, r, cutbacks, dt);
   }
-  unsigned int small_steps = 0; // accepted in a row below small_increment (not checkpointed)
   while (t < 1.0 - 1e-12) {
     ++step;
     unsigned int cutbacks = 0;
@@ -75,8 +76,8 @@ void run_load_path(CosseratProblem& problem, const LoadSteppingParameters& param
     if (1.0 - t < 1e-12)
       t = 1.0;
     dt = std::min(2 * dt, nominal);
-    report(t, r, cutbacks, dt);
     small_steps = taken < params.small_increment * nominal && t < 1.0 ? small_steps + 1 : 0;
+    report(t, r, cutbacks, dt);
     if (params.max_small_steps > 0 && small_steps >= params.max_small_steps) {
       std::ostringstream s;
       s << "the load path stagnates: steps " << step - small_steps + 1 << "-" << step

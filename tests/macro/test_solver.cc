@@ -558,3 +558,40 @@ TEST(MacroSolver, MaxSmallStepsStopsAStagnatingLoadPath) {
   EXPECT_LT(last_t, 1.0);
   EXPECT_EQ(model.committed_increments.size(), accepted);
 }
+
+// The count of small steps is part of the path's state: each accepted step reports it, and the
+// path stopped after its first small step and resumed from the state it reported (the problem
+// and the model as they were then, as a checkpoint restores them) stops one small step later,
+// as the uninterrupted path does after two.
+TEST(MacroSolver, MaxSmallStepsCountsOnAcrossARestart) {
+  struct Stop {};
+  CutBackRun run;
+  run.steps.small_increment = 0.3;
+  run.steps.max_small_steps = 2;
+  LoadPathState after_first;
+  try {
+    run_load_path(run.problem, run.steps, false, [&](const LoadStepInfo& info) {
+      after_first = info.state;
+      throw Stop{};
+    });
+  } catch (const Stop&) {
+  }
+  EXPECT_EQ(after_first.step, 1u);
+  EXPECT_EQ(after_first.small_steps, 1u);
+  unsigned int accepted = 0;
+  LoadPathState last;
+  try {
+    run_load_path(
+        run.problem, run.steps, false,
+        [&](const LoadStepInfo& info) {
+          ++accepted;
+          last = info.state;
+        },
+        &after_first);
+    FAIL() << "expected the resumed run to stop";
+  } catch (const LoadPathFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("Max small steps"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(accepted, 1u);
+  EXPECT_EQ(last.small_steps, 2u);
+}

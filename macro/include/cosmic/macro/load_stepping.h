@@ -26,6 +26,9 @@ struct LoadPathState {
   unsigned int step = 0;  ///< the last accepted step (0: the initial state)
   double load_factor = 0; ///< its load factor
   double increment = 0;   ///< the next step's increment (after growth); 0: the nominal one
+  /// Accepted steps in a row below Small increment times the nominal one, to this step
+  /// (LoadSteppingParameters::max_small_steps): a restart counts on from it.
+  unsigned int small_steps = 0;
 };
 
 /// A load path that cannot go on (a step failed after its cutbacks, or the initial state).
