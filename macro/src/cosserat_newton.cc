@@ -42,8 +42,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
     assemble_system(true, c);
     return true;
   };
-  bool predicted = false;    // iteration 0 starts from the extrapolated predictor
-  double predicted_norm = 0; // |the predictor's change of the solution|
+  double predicted_norm = 0; // |the extrapolated start's change of the solution|
   for (unsigned int k = 0;; ++k) {
     // Iteration 0 linearises about the converged state and carries the increment of the
     // boundary values in its constraints; r0 then measures the whole load increment.
@@ -57,36 +56,11 @@ NewtonResult CosseratProblem::solve_step(double t) {
       r0 = result.initial_residual = r;
     if (k == 0 && newton_.extrapolate && previous_load_increment_ > 0 && t > converged_load_ &&
         std::isfinite(r) && r > newton_.absolute_residual) {
-      // The extrapolated predictor: the last step's increment scaled to this one. It already
-      // satisfies the boundary values of t (they are linear in t), which distribute() makes
-      // exact. Taken if the model answers it with a smaller |R| than the constant start.
-      const double ratio = (t - converged_load_) / previous_load_increment_;
-      solution_.add(ratio, previous_increment_);
-      constraints_.distribute(solution_);
-      solution_ghosted_ = solution_;
-      std::string failure;
-      const bool answered = evaluate_model(failure);
-      if (answered)
-        assemble_system(true, zero_constraints_);
-      const double rp = answered ? residual_.l2_norm() : std::numeric_limits<double>::infinity();
-      if (std::isfinite(rp) && rp < r) {
-        predicted = result.extrapolated = true;
-        predicted_norm = ratio * previous_increment_.l2_norm();
-        if (verbose_)
-          pcout_ << "    extrapolated start (the constant start's |R_0| = " << std::scientific
-                 << std::setprecision(3) << r << ")" << std::defaultfloat << '\n';
+      if (try_extrapolated_start(t, r0, r, predicted_norm)) {
+        result.extrapolated = true;
         constraints = &zero_constraints_;
-        r = rp;
-      } else {
-        if (verbose_)
-          pcout_ << "    extrapolated start not taken ("
-                 << (answered ? "|R| = " + std::to_string(rp) : failure) << ")\n";
-        // Back to the constant start, its REV states and its system.
-        model_.revert();
-        solution_ = converged_solution_;
-        solution_ghosted_ = solution_;
-        if (!evaluate_and_assemble(k, increment_constraints_))
-          return result;
+      } else if (!evaluate_and_assemble(k, increment_constraints_)) {
+        return result; // the constant start again, its REV states and its system
       }
     }
     result.final_residual = r;
@@ -202,7 +176,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
       solution_ = base;
       solution_.add(alpha, increment_);
       solution_ghosted_ = solution_;
-      if ((k == 0 && !predicted) || newton_.line_search_steps == 0)
+      if ((k == 0 && !result.extrapolated) || newton_.line_search_steps == 0)
         break;
       // A correction at which the model fails is halved like one that raises |R| (the macro
       // tangent can be poor where REVs rearrange); only the last cut fails the step.
@@ -242,6 +216,35 @@ NewtonResult CosseratProblem::solve_step(double t) {
     change -= converged_solution_;
     step_change = change.l2_norm();
   }
+}
+
+bool CosseratProblem::try_extrapolated_start(double t, double r0, double& r, double& change) {
+  // The last step's increment scaled to this one. It satisfies the boundary values of t
+  // (they are linear in t); distribute() makes them exact.
+  const double ratio = (t - converged_load_) / previous_load_increment_;
+  solution_.add(ratio, previous_increment_);
+  constraints_.distribute(solution_);
+  solution_ghosted_ = solution_;
+  std::string failure;
+  const bool answered = evaluate_model(failure);
+  if (answered)
+    assemble_system(true, zero_constraints_);
+  const double rp = answered ? residual_.l2_norm() : std::numeric_limits<double>::infinity();
+  if (std::isfinite(rp) && rp < r0) {
+    if (verbose_)
+      pcout_ << "    extrapolated start (the constant start's |R_0| = " << std::scientific
+             << std::setprecision(3) << r0 << ")" << std::defaultfloat << '\n';
+    r = rp;
+    change = ratio * previous_increment_.l2_norm();
+    return true;
+  }
+  if (verbose_)
+    pcout_ << "    extrapolated start not taken ("
+           << (answered ? "|R| = " + std::to_string(rp) : failure) << ")\n";
+  model_.revert();
+  solution_ = converged_solution_;
+  solution_ghosted_ = solution_;
+  return false;
 }
 
 } // namespace cosmic::macro

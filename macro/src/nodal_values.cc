@@ -31,19 +31,31 @@ std::map<types::global_dof_index, int> components(const DoFHandler<2>& dofs) {
   }
   return c;
 }
+
+/// The support point and component of every locally owned DoF, in the order of `owned`.
+struct Support {
+  types::global_dof_index index;
+  Point<2> x;
+  int component;
+};
+std::vector<Support> owned_supports(const Mapping<2>& mapping, const DoFHandler<2>& dofs,
+                                    const IndexSet& owned) {
+  std::map<types::global_dof_index, Point<2>> points;
+  DoFTools::map_dofs_to_support_points(mapping, dofs, points);
+  const auto component = components(dofs);
+  std::vector<Support> supports;
+  supports.reserve(owned.n_elements());
+  for (const auto i : owned)
+    supports.push_back({i, points.at(i), component.at(i)});
+  return supports;
+}
 } // namespace
 
 std::vector<std::array<double, 4>>
 CosseratProblem::owned_records(const PETScWrappers::MPI::Vector& v) const {
-  std::map<types::global_dof_index, Point<2>> points;
-  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, points);
-  const auto component = components(dof_handler_);
   std::vector<std::array<double, 4>> records;
-  records.reserve(owned_.n_elements());
-  for (const auto i : owned_) {
-    const Point<2>& x = points.at(i);
-    records.push_back({x[0], x[1], double(component.at(i)), v(i)});
-  }
+  for (const auto& d : owned_supports(mapping_, dof_handler_, owned_))
+    records.push_back({d.x[0], d.x[1], double(d.component), v(d.index)});
   return records;
 }
 
@@ -52,19 +64,15 @@ void CosseratProblem::assign_records(const std::vector<std::array<double, 4>>& r
   std::map<Key, double> value;
   for (const auto& r : records)
     value[key(r[0], r[1], static_cast<int>(r[2]))] = r[3];
-  std::map<types::global_dof_index, Point<2>> points;
-  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, points);
-  const auto component = components(dof_handler_);
-  for (const auto i : owned_) {
-    const Point<2>& x = points.at(i);
-    const auto it = value.find(key(x[0], x[1], component.at(i)));
+  for (const auto& d : owned_supports(mapping_, dof_handler_, owned_)) {
+    const auto it = value.find(key(d.x[0], d.x[1], d.component));
     if (it == value.end()) {
       std::ostringstream s;
-      s << "no value for DoF " << i << " (component " << component.at(i) << " at (" << x[0] << ", "
-        << x[1] << ") m): the records belong to another mesh or element";
+      s << "no value for DoF " << d.index << " (component " << d.component << " at (" << d.x[0]
+        << ", " << d.x[1] << ") m): the records belong to another mesh or element";
       throw std::runtime_error(s.str());
     }
-    v(i) = it->second;
+    v(d.index) = it->second;
   }
   v.compress(VectorOperation::insert);
 }

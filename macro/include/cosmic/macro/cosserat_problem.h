@@ -144,6 +144,12 @@ private:
   bool evaluate_model(std::string& failure);
   void assemble_system(bool with_matrix, const dealii::AffineConstraints<double>& constraints);
   unsigned int solve_linear_system(const dealii::AffineConstraints<double>& constraints);
+  /// After the constant start of the step to t has been evaluated (|R| = r0): moves to the
+  /// extrapolated start (NewtonParameters::extrapolate) and keeps it, with its system
+  /// assembled, |R| in r and the norm of its change of the solution in change, if the model
+  /// answers it with |R| < r0. Otherwise reverts the model and the solution to the converged
+  /// state and returns false: the constant start's system must be assembled again.
+  bool try_extrapolated_start(double t, double r0, double& r, double& change);
   std::vector<std::array<double, 4>>
   owned_records(const dealii::PETScWrappers::MPI::Vector& v) const;
   void assign_records(const std::vector<std::array<double, 4>>& records,
