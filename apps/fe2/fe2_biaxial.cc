@@ -98,6 +98,7 @@ void declare(dealii::ParameterHandler& prm) {
   MeshParameters::declare(prm);
   FiniteElementParameters::declare_parameters(prm);
   NewtonParameters::declare_parameters(prm);
+  RegularizationParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
   LoadSteppingParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
@@ -159,12 +160,14 @@ int run(int argc, char** argv) {
   MeshParameters mesh;
   FiniteElementParameters fe;
   NewtonParameters newton;
+  RegularizationParameters regularization;
   LinearSolverParameters solver;
   LoadSteppingParameters steps;
   OutputParameters output;
   mesh.parse(prm);
   fe.parse_parameters(prm);
   newton.parse_parameters(prm);
+  regularization.parse_parameters(prm);
   solver.parse_parameters(prm);
   steps.parse_parameters(prm);
   output.parse_parameters(prm);
@@ -221,6 +224,7 @@ int run(int argc, char** argv) {
     BiaxialScenario scenario(specimen);
     CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
                             specimen.global_refinements);
+    problem.set_regularization(regularization);
     try {
       // Mesh and REVs first (and checked), so bad input leaves the output folder alone.
       problem.setup();

@@ -14,7 +14,8 @@ namespace cosmic::macro {
 Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& scenario,
                          const fe2::DemRevModel* rev_model, double pressure)
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
-  csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,viscous_rms,newton_iterations,cutbacks,"
+  csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,viscous_rms,coupling_rms,newton_iterations,"
+         "cutbacks,"
          "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
          "rev_seconds,rev_load_imbalance,rev_flowing\n";
@@ -88,6 +89,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   r.T22 = problem_.boundary_reaction(BiaxialScenario::top, 1) / W;
   r.T11 = -pressure_;
   r.viscous_rms = problem_.viscous_stress().rms;
+  r.coupling_rms = problem_.regularization_rms();
   if (rev_model_) {
     const fe2::RevStatistics& t = rev_model_->total_statistics();
     using dealii::Utilities::MPI::max;
@@ -108,12 +110,12 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   std::ostringstream row;
   row << std::setprecision(12) << info.step << ',' << info.load_factor << ',' << r.eps11 << ','
       << r.eps22 << ',' << r.eps_v << ',' << r.T11 << ',' << r.T22 << ',' << r.viscous_rms << ','
-      << info.newton.iterations << ',' << info.cutbacks << ',' << info.newton.line_search_cuts
-      << ',' << std::setprecision(6) << info.newton.final_residual << ',' << info.newton.stalled
-      << ',' << info.newton.extrapolated << std::setprecision(12) << ',' << r.rev_evaluations << ','
-      << r.rev_newton_iterations << ',' << r.rev_fallbacks << ',' << r.rev_quasi_static << ','
-      << r.rev_dem_steps << ',' << std::setprecision(6) << r.rev_seconds << ',' << r.rev_imbalance
-      << ',' << r.rev_flowing << '\n';
+      << r.coupling_rms << ',' << info.newton.iterations << ',' << info.cutbacks << ','
+      << info.newton.line_search_cuts << ',' << std::setprecision(6) << info.newton.final_residual
+      << ',' << info.newton.stalled << ',' << info.newton.extrapolated << std::setprecision(12)
+      << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
+      << r.rev_quasi_static << ',' << r.rev_dem_steps << ',' << std::setprecision(6)
+      << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

@@ -13,7 +13,8 @@ namespace cosmic::macro {
 
 struct Fe2Row {
   double eps11 = 0, eps22 = 0, eps_v = 0, T11 = 0, T22 = 0;
-  double viscous_rms = 0; ///< RMS over the specimen of the regularization's stress [Pa]
+  double viscous_rms = 0;  ///< RMS over the specimen of the viscous regularization's stress [Pa]
+  double coupling_rms = 0; ///< RMS of the Cosserat regularization's skew stress [Pa]
   std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0,
               rev_quasi_static = 0, rev_flowing = 0;
   long long rev_dem_steps = 0;

@@ -24,6 +24,7 @@ void declare(dealii::ParameterHandler& prm) {
   BiaxialSpecimen::declare_parameters(prm);
   FiniteElementParameters::declare_parameters(prm);
   NewtonParameters::declare_parameters(prm);
+  RegularizationParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
   LoadSteppingParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
@@ -46,6 +47,7 @@ int run(int argc, char** argv) {
   BiaxialSpecimen specimen;
   FiniteElementParameters fe;
   NewtonParameters newton;
+  RegularizationParameters regularization;
   LinearSolverParameters solver;
   LoadSteppingParameters steps;
   OutputParameters output;
@@ -53,6 +55,7 @@ int run(int argc, char** argv) {
   specimen.mesh_file = cosmic::apps::relative_to(cl.parameter_file, specimen.mesh_file);
   fe.parse_parameters(prm);
   newton.parse_parameters(prm);
+  regularization.parse_parameters(prm);
   solver.parse_parameters(prm);
   steps.parse_parameters(prm);
   output.parse_parameters(prm);
@@ -68,6 +71,7 @@ int run(int argc, char** argv) {
     BiaxialScenario scenario(specimen);
     CosseratProblem problem(comm, scenario, *model, fe, newton, solver,
                             specimen.global_refinements);
+    problem.set_regularization(regularization);
     try {
       // Build (and check) the mesh before touching the output folder, so bad input leaves the
       // file system alone.

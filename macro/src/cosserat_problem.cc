@@ -198,9 +198,12 @@ void CosseratProblem::assemble_system(bool with_matrix,
   unconstrained_residual_ = 0;
   viscous_integral_ = 0;
   viscous_square_integral_ = 0;
+  regularization_square_integral_ = 0;
   assembled_area_ = 0;
   const double eta = viscous_modulus_;
   const double eta_l2 = eta * newton_.viscous_length * newton_.viscous_length;
+  const double mu_r = regularization_.couple_modulus;
+  const double B_r = regularization_.bending_modulus;
 
   FEValues<2> fe_values(mapping_, fe_, quadrature_,
                         update_values | update_gradients | update_JxW_values |
@@ -248,13 +251,18 @@ void CosseratProblem::assemble_system(bool with_matrix,
           dkappa[i] = grad;
         }
       }
-      // The model's stresses plus the viscous regularization of the step (zero without it).
-      const Tensor<2, 2> T_viscous = eta * (inputs_.strain[p0 + q] - committed_strain_[p0 + q]);
-      const Tensor<2, 2> T = outputs_.stress[p0 + q] + T_viscous;
+      // The model's stresses plus the viscous regularization of the step and the elastic
+      // Cosserat regularization (both zero without them).
+      const Tensor<2, 2>& gamma = inputs_.strain[p0 + q];
+      const Tensor<2, 2> T_viscous = eta * (gamma - committed_strain_[p0 + q]);
+      const Tensor<2, 2> T_coupling = mu_r * (gamma - transpose(gamma));
+      const Tensor<2, 2> T = outputs_.stress[p0 + q] + T_viscous + T_coupling;
       const Tensor<1, 2> m = outputs_.couple_stress[p0 + q] +
-                             eta_l2 * (inputs_.curvature[p0 + q] - committed_curvature_[p0 + q]);
+                             eta_l2 * (inputs_.curvature[p0 + q] - committed_curvature_[p0 + q]) +
+                             B_r * inputs_.curvature[p0 + q];
       viscous_integral_ += T_viscous * JxW;
       viscous_square_integral_ += T_viscous.norm_square() * JxW;
+      regularization_square_integral_ += T_coupling.norm_square() * JxW;
       assembled_area_ += JxW;
       Tensor<1, 2> b;
       double c = 0;
@@ -282,10 +290,10 @@ void CosseratProblem::assemble_system(bool with_matrix,
         for (unsigned int a = 0; a < 2; ++a)
           M[j][a] = scalar_product(dm_dg[a], dgamma[j]) + dm_dk[a] * dkappa[j];
       }
-      if (eta > 0)
+      if (eta > 0 || regularization_.active())
         for (unsigned int j = 0; j < n_dofs; ++j) {
-          S[j] += eta * dgamma[j];
-          M[j] += eta_l2 * dkappa[j];
+          S[j] += eta * dgamma[j] + mu_r * (dgamma[j] - transpose(dgamma[j]));
+          M[j] += (eta_l2 + B_r) * dkappa[j];
         }
       for (unsigned int i = 0; i < n_dofs; ++i)
         for (unsigned int j = 0; j < n_dofs; ++j)
@@ -384,6 +392,12 @@ CosseratProblem::ViscousStress CosseratProblem::viscous_stress() const {
       v.mean[i][j] = Utilities::MPI::sum(viscous_integral_[i][j], comm_) / area;
   v.rms = std::sqrt(Utilities::MPI::sum(viscous_square_integral_, comm_) / area);
   return v;
+}
+
+double CosseratProblem::regularization_rms() const {
+  const double area = Utilities::MPI::sum(assembled_area_, comm_);
+  return area > 0 ? std::sqrt(Utilities::MPI::sum(regularization_square_integral_, comm_) / area)
+                  : 0.0;
 }
 
 void CosseratProblem::reject_step() {

@@ -120,6 +120,29 @@ void NewtonParameters::parse_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+void RegularizationParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Regularization");
+  prm.declare_entry("Couple modulus", "0", Patterns::Double(0.0, 1e300),
+                    "mu_r of the Cosserat regularization added to the material model's "
+                    "response: T += mu_r (gamma - gamma^T), i.e. 2 mu_r (phi - omega) in the "
+                    "skew part, omega the continuum rotation. It ties the micro-rotation to the "
+                    "continuum rotation where the model does not (an REV's couple modulus is "
+                    "near zero). Zero in a homogeneous deformation with phi = omega. 0: none "
+                    "[Pa].");
+  prm.declare_entry("Bending modulus", "0", Patterns::Double(0.0, 1e300),
+                    "B_r of the Cosserat regularization: m += B_r kappa. With a Couple modulus, "
+                    "a band's rotation then varies over a length of the order of "
+                    "sqrt(B_r / mu_r) and more, instead of across one element. 0: none [N].");
+  prm.leave_subsection();
+}
+
+void RegularizationParameters::parse_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Regularization");
+  couple_modulus = prm.get_double("Couple modulus");
+  bending_modulus = prm.get_double("Bending modulus");
+  prm.leave_subsection();
+}
+
 void LinearSolverParameters::declare_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Linear solver");
   prm.declare_entry("Type", "direct", Patterns::Selection("direct|cg|gmres"),

@@ -4,6 +4,7 @@
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
+#include "small_specimen.h"
 
 #include <cmath>
 #include <gtest/gtest.h>
@@ -18,15 +19,7 @@ const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
 /// Rough platens, side faces under a pressure: a non-homogeneous field, affine in the
 /// load factor for a linear law (the pressure acts at every t, the platen moves with t).
 BiaxialSpecimen confined_specimen() {
-  BiaxialSpecimen bp;
-  bp.width = 1.0;
-  bp.height = 2.0;
-  bp.cells_x = 2;
-  bp.cells_y = 4;
-  bp.rough_platens = true;
-  bp.confining_pressure = 0.1;
-  bp.platen_displacement = -0.02;
-  return bp;
+  return fixtures::small_specimen(true);
 }
 
 struct PathRun {

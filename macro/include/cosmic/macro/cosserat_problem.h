@@ -112,6 +112,13 @@ public:
   };
   ViscousStress viscous_stress() const;
 
+  /// Adds the elastic Cosserat regularization (RegularizationParameters) to the model's
+  /// response from the next assembly on; before setup() or between steps.
+  void set_regularization(const RegularizationParameters& r) { regularization_ = r; }
+  /// RMS over the specimen of the regularization's skew stress mu_r (gamma - gamma^T) at the
+  /// last assembly [Pa]; zero without it. Collective.
+  double regularization_rms() const;
+
   const dealii::DoFHandler<2>& dof_handler() const { return dof_handler_; }
   const dealii::parallel::distributed::Triangulation<2>& triangulation() const { return tria_; }
   const dealii::FESystem<2>& fe() const { return fe_; }
@@ -198,8 +205,10 @@ private:
   std::vector<dealii::Tensor<1, 2>> committed_curvature_;
   dealii::Tensor<2, 2> viscous_integral_; ///< of the last assembly, this rank [N]
   double viscous_square_integral_ = 0;    ///< of |T_v|^2, this rank
-  double assembled_area_ = 0;             ///< this rank [m^2]
-  std::vector<std::size_t> first_point_;  ///< by active cell index
+  RegularizationParameters regularization_;
+  double regularization_square_integral_ = 0; ///< of |mu_r (gamma - gamma^T)|^2, this rank
+  double assembled_area_ = 0;                 ///< this rank [m^2]
+  std::vector<std::size_t> first_point_;      ///< by active cell index
   ConstitutiveInputs inputs_;
   ConstitutiveOutputs outputs_;
   mutable dealii::TimerOutput timer_;

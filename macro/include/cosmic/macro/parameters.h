@@ -51,6 +51,19 @@ struct NewtonParameters {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
+/// `subsection Regularization`: an elastic Cosserat coupling added to any model's response
+/// (docs/macro.md, "The Cosserat regularization"): T += mu_r (gamma - gamma^T), m += B_r kappa.
+/// It vanishes where the micro-rotation follows the continuum rotation and the curvature is
+/// zero, so a homogeneous deformation does not feel it; in a band it spreads the rotation's
+/// gradient over the length sqrt(B_r / mu_r).
+struct RegularizationParameters {
+  double couple_modulus = 0;  ///< mu_r [Pa]; 0: none
+  double bending_modulus = 0; ///< B_r [N]; 0: none
+  bool active() const { return couple_modulus > 0 || bending_modulus > 0; }
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
 /// `subsection Linear solver`.
 struct LinearSolverParameters {
   std::string type = "direct"; ///< direct (MUMPS) | cg | gmres (both with BoomerAMG)
