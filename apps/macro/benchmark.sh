@@ -10,7 +10,7 @@ bin=$build/apps/macro/macro_benchmark
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 DEAL_II_NUM_THREADS=1
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi=(mpirun --allow-run-as-root -x OMP_NUM_THREADS -x OPENBLAS_NUM_THREADS -x DEAL_II_NUM_THREADS)
-for solver in cg direct; do
+for solver in cg distributed; do
   for np in 1 2; do
     echo "== load before: $(cut -d' ' -f1-3 /proc/loadavg)"
     "${mpi[@]}" -np $np "$bin" "$cells" $solver 3

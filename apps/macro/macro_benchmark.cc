@@ -1,5 +1,6 @@
 // macro_benchmark: assembly and solve time per DoF of the Cosserat model (not a test).
-//   mpirun -np N macro_benchmark [cells_per_side=150] [solver=cg|gmres|direct] [repeats=3]
+//   mpirun -np N macro_benchmark [cells_per_side=150] [solver=cg|gmres|direct|distributed]
+//   [repeats=3]
 //                                [amg_strong_threshold=0.7] [amg_aggressive_levels=1]
 // A unit square specimen (rough platens, confining pressure, compression) with Q2/Q1;
 // 150 cells per side give 204,003 DoFs. Prints one line of figures per run.
@@ -23,8 +24,11 @@ int run(int argc, char** argv) {
   LinearSolverParameters solver;
   solver.type = argc > 2 ? argv[2] : "cg";
   solver.relative_tolerance = 1e-10;
-  if (solver.type != "cg" && solver.type != "gmres" && solver.type != "direct")
-    throw std::invalid_argument("solver must be cg, gmres or direct");
+  if (solver.type == "distributed")
+    solver.type = "distributed direct";
+  if (solver.type != "cg" && solver.type != "gmres" && solver.type != "direct" &&
+      solver.type != "distributed direct")
+    throw std::invalid_argument("solver must be cg, gmres, direct or distributed");
   const unsigned int repeats = argc > 3 ? std::stoul(argv[3]) : 3;
   if (argc > 4)
     solver.amg_strong_threshold = std::stod(argv[4]);

@@ -1,5 +1,7 @@
 #include "cosmic/macro/cosserat_problem.h"
 
+#include "redundant_direct_solver.h"
+
 #include <cmath>
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -351,23 +353,28 @@ unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double
   TimerOutput::Scope scope(timer_, "linear solve");
   SolverControl control(solver_.max_iterations, solver_.relative_tolerance * residual_.l2_norm());
   increment_ = 0;
-  if (solver_.type == "direct") {
-    PETScWrappers::SparseDirectMUMPS solver(control, comm_);
-    solver.set_symmetric_mode(solver_.symmetric);
-    solver.solve(tangent_, increment_, residual_);
-  } else {
-    PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
-    data.symmetric_operator = solver_.symmetric;
-    data.strong_threshold = solver_.amg_strong_threshold;
-    data.aggressive_coarsening_num_levels = solver_.amg_aggressive_levels;
-    PETScWrappers::PreconditionBoomerAMG amg(tangent_, data);
-    if (solver_.type == "cg") {
-      PETScWrappers::SolverCG solver(control, comm_);
-      solver.solve(tangent_, increment_, residual_, amg);
+  if (solver_.type == "direct" || solver_.type == "distributed direct") {
+    if (solver_.type == "direct") {
+      solve_redundant_direct(tangent_, increment_, residual_, solver_.symmetric);
     } else {
-      PETScWrappers::SolverGMRES solver(control, comm_);
-      solver.solve(tangent_, increment_, residual_, amg);
+      PETScWrappers::SparseDirectMUMPS solver(control, comm_);
+      solver.set_symmetric_mode(solver_.symmetric);
+      solver.solve(tangent_, increment_, residual_);
     }
+    constraints.distribute(increment_);
+    return 1; // one factorization and solve
+  }
+  PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
+  data.symmetric_operator = solver_.symmetric;
+  data.strong_threshold = solver_.amg_strong_threshold;
+  data.aggressive_coarsening_num_levels = solver_.amg_aggressive_levels;
+  PETScWrappers::PreconditionBoomerAMG amg(tangent_, data);
+  if (solver_.type == "cg") {
+    PETScWrappers::SolverCG solver(control, comm_);
+    solver.solve(tangent_, increment_, residual_, amg);
+  } else {
+    PETScWrappers::SolverGMRES solver(control, comm_);
+    solver.solve(tangent_, increment_, residual_, amg);
   }
   constraints.distribute(increment_);
   return control.last_step();

@@ -145,8 +145,12 @@ void RegularizationParameters::parse_parameters(ParameterHandler& prm) {
 
 void LinearSolverParameters::declare_parameters(ParameterHandler& prm) {
   prm.enter_subsection("Linear solver");
-  prm.declare_entry("Type", "direct", Patterns::Selection("direct|cg|gmres"),
-                    "direct: MUMPS (PETSc), for small systems; cg or gmres: Krylov solver "
+  prm.declare_entry("Type", "direct", Patterns::Selection("direct|distributed direct|cg|gmres"),
+                    "direct: every rank factorizes the whole tangent with sequential MUMPS "
+                    "(PETSc's redundant preconditioner), for small systems, the same in every "
+                    "run; distributed direct: MUMPS over the ranks, faster for large systems, "
+                    "but its run-time scheduling makes the round-off differ from run to run "
+                    "(docs/macro.md); cg or gmres: Krylov solver "
                     "preconditioned by BoomerAMG (hypre), for large ones. cg needs a "
                     "symmetric positive definite tangent.");
   prm.declare_entry("Relative tolerance", "1e-11", Patterns::Double(1e-16, 1e-2),

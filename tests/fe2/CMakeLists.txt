@@ -37,6 +37,16 @@ add_test(NAME app.fe2_biaxial.small_fields
 set_tests_properties(app.fe2_biaxial.small_fields PROPERTIES
                      FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2")
 
+# scripts/fe2_localization.py reads the small run's ParaView output and draws its map of the
+# strain increment between two outputs.
+add_test(NAME app.fe2_biaxial.small_localization
+         COMMAND ${COSMIC_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/fe2_localization.py
+                 --output ${work}/small_localization.png
+                 ${work}/output/fe2_small:1:5=np1 ${work}/output/fe2_small_np2:1:5=np2)
+set_tests_properties(app.fe2_biaxial.small_localization PROPERTIES
+                     FIXTURES_REQUIRED "fe2_small_np1;fe2_small_np2" ENVIRONMENT MPLBACKEND=Agg
+                     FAIL_REGULAR_EXPRESSION "nan|inf")
+
 # The small run with the periodic REV constraint P, the inertial descent and quasi-static
 # states, as in the main job fe2_biaxial.prm (1 rank): confined first row, compressed later rows
 # (the 1-rank file is compared with itself).

@@ -70,8 +70,13 @@ cp "$work/$name.good" "$out/checkpoint.bin"
 run "$np_restart" "$prm" --restart || fail "the restart did not finish"
 /usr/bin/python3 "$check" "$ref" "$out/response.csv" 1e5 || fail "restarted response differs"
 if [ "$np_stop" -eq "$np_restart" ]; then
-  # Every column but the timings (rev_seconds and rev_load_imbalance, columns 19 and 20).
-  diff <(cut -d, -f1-18,21- "$ref") <(cut -d, -f1-18,21- "$out/response.csv") ||
+  # Every column but the timings (rev_seconds and rev_load_imbalance, found by name).
+  untimed() {
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) skip[i] = ($i == "rev_seconds" || $i == "rev_load_imbalance") }
+             { s = ""; for (i = 1; i <= NF; ++i) if (!skip[i]) s = s (s == "" ? "" : ",") $i; print s }' "$1"
+  }
+  grep -q "rev_seconds" "$ref" || fail "response.csv has no column rev_seconds"
+  diff <(untimed "$ref") <(untimed "$out/response.csv") ||
     fail "the restart on the same rank count is not bit-identical"
   diff "$(dirname "$ref")/newton.csv" "$out/newton.csv" || fail "newton.csv differs"
 fi

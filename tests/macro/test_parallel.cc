@@ -107,11 +107,14 @@ TEST(MacroParallel, OneRankEqualsTwoRanks) {
 }
 
 TEST(MacroParallel, IterativeSolverMatchesDirect) {
-  // CG + BoomerAMG on 2 ranks against MUMPS on 2 ranks, at the Krylov tolerance.
+  // CG + BoomerAMG and MUMPS over the ranks against the redundant direct solve, all on 2
+  // ranks: the Krylov solvers to their tolerance, the two factorizations to round-off.
   const Solution direct = solve(MPI_COMM_WORLD, "direct");
+  const Solution distributed = solve(MPI_COMM_WORLD, "distributed direct");
   const Solution cg = solve(MPI_COMM_WORLD, "cg");
   const Solution gmres = solve(MPI_COMM_WORLD, "gmres");
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
+    EXPECT_LT(max_relative_difference(direct, distributed), 1e-10);
     EXPECT_LT(max_relative_difference(direct, cg), 1e-8);
     EXPECT_LT(max_relative_difference(direct, gmres), 1e-8);
   }

@@ -66,7 +66,9 @@ struct RegularizationParameters {
 
 /// `subsection Linear solver`.
 struct LinearSolverParameters {
-  std::string type = "direct"; ///< direct (MUMPS) | cg | gmres (both with BoomerAMG)
+  /// direct (sequential MUMPS on every rank) | distributed direct (MUMPS over the ranks) | cg |
+  /// gmres (both with BoomerAMG)
+  std::string type = "direct";
   double relative_tolerance = 1e-11;
   unsigned int max_iterations = 5000;
   double amg_strong_threshold = 0.7;
