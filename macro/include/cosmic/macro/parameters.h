@@ -55,7 +55,8 @@ struct NewtonParameters {
 /// (docs/macro.md, "The Cosserat regularization"): T += mu_r (gamma - gamma^T), m += B_r kappa.
 /// It vanishes where the micro-rotation follows the continuum rotation and the curvature is
 /// zero, so a homogeneous deformation does not feel it; in a band it spreads the rotation's
-/// gradient over the length sqrt(B_r / mu_r).
+/// gradient over a length of the order of sqrt((B + B_r) / mu_r), B the model's own bending
+/// modulus, where the mesh resolves that length (docs/fe2.md, "A Cosserat regularization").
 struct RegularizationParameters {
   double couple_modulus = 0;  ///< mu_r [Pa]; 0: none
   double bending_modulus = 0; ///< B_r [N]; 0: none
