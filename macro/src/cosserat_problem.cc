@@ -353,16 +353,17 @@ unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double
   TimerOutput::Scope scope(timer_, "linear solve");
   SolverControl control(solver_.max_iterations, solver_.relative_tolerance * residual_.l2_norm());
   increment_ = 0;
-  if (solver_.type == "direct" || solver_.type == "distributed direct") {
-    if (solver_.type == "direct") {
-      solve_redundant_direct(tangent_, increment_, residual_, solver_.symmetric);
-    } else {
-      PETScWrappers::SparseDirectMUMPS solver(control, comm_);
-      solver.set_symmetric_mode(solver_.symmetric);
-      solver.solve(tangent_, increment_, residual_);
-    }
+  if (solver_.type == "direct") {
+    solve_redundant_direct(tangent_, increment_, residual_, solver_.symmetric);
     constraints.distribute(increment_);
     return 1; // one factorization and solve
+  }
+  if (solver_.type == "distributed direct") {
+    PETScWrappers::SparseDirectMUMPS solver(control, comm_);
+    solver.set_symmetric_mode(solver_.symmetric);
+    solver.solve(tangent_, increment_, residual_);
+    constraints.distribute(increment_);
+    return 1;
   }
   PETScWrappers::PreconditionBoomerAMG::AdditionalData data;
   data.symmetric_operator = solver_.symmetric;
