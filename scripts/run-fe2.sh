@@ -31,6 +31,9 @@ fi
 mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)
 [ "${COSMIC_RANKS:-2}" -gt "$(nproc)" ] && mpi+=(--oversubscribe)
+# Open MPI binds a run of 1 or 2 ranks to one core per rank: one rank with 'Dem rev/Threads'
+# above 1 would run all its threads on one core.
+[ "${COSMIC_RANKS:-2}" = 1 ] && mpi+=(--bind-to none)
 # Ctrl-C: the ranks finish their load step and write a checkpoint (continue with --restart);
 # mpirun gives them this many seconds before it kills them (its default is 1 s).
 export OMPI_MCA_odls_base_sigkill_timeout=${OMPI_MCA_odls_base_sigkill_timeout:-120}

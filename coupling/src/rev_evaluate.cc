@@ -172,10 +172,21 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       try_newton(q, RevSolvePath::newton);
       response_.fallback = !at_newton_equilibrium;
     } else if (params_.solver == RevSolver::newton) {
+      // The last trial equilibrium of the increment moved to k (warm_start): a later macro
+      // iterate differs from the one it answered by a small correction.
+      Eigen::VectorXd q;
+      if (params_.warm_start && warm_valid_) {
+        q = warm_q_;
+        predict(q, warm_kinematics_, k);
+        try_newton(q, RevSolvePath::newton);
+        response_.warm_started = at_newton_equilibrium;
+      }
       // Predictor: the committed state moved by the affine motion of the increment.
-      Eigen::VectorXd q = contacts_.configuration(committed_);
-      predict(q, committed_kinematics_, k);
-      try_newton(q, RevSolvePath::newton);
+      if (!at_newton_equilibrium) {
+        q = contacts_.configuration(committed_);
+        predict(q, committed_kinematics_, k);
+        try_newton(q, RevSolvePath::newton);
+      }
       // A relaxed state of this increment (an earlier iteration of the macro Newton) moved to
       // k: the REV has rearranged already, Newton follows it from there.
       if (!at_newton_equilibrium && relaxed_valid_) {
@@ -303,6 +314,14 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     relaxed_q_ = contacts_.configuration(trial_);
     relaxed_kinematics_ = k;
     relaxed_valid_ = true;
+  }
+  // Warm starts come from Newton equilibria only (not quasi-static or flowing states, and not
+  // the committed state, from which the chain starts anyway).
+  warm_valid_ = params_.warm_start && at_newton_equilibrium && !response_.quasi_static &&
+                response_.path != RevSolvePath::committed;
+  if (warm_valid_) {
+    warm_q_ = contacts_.configuration(trial_);
+    warm_kinematics_ = k;
   }
   trial_kinematics_ = k;
   has_trial_ = true;

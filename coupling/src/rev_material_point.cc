@@ -348,11 +348,13 @@ void RevMaterialPoint::commit() {
   committed_tangent_ = trial_tangent_;
   has_trial_ = false;
   relaxed_valid_ = false;
+  warm_valid_ = false;
 }
 
 void RevMaterialPoint::revert() {
   has_trial_ = false;
   relaxed_valid_ = false;
+  warm_valid_ = false;
   trial_ = committed_;
   trial_kinematics_ = committed_kinematics_;
   trial_equilibrium_ = committed_equilibrium_;

@@ -498,6 +498,43 @@ TEST(RevMaterialPointNewton, DescentFromTheRelaxedStateOfTheIncrement) {
   EXPECT_LT(from[1].newton_iterations, from[0].newton_iterations);
 }
 
+// With warm_start, a later iteration of the macro Newton (kinematics a small correction away
+// from the last ones) starts Newton from the last trial equilibrium: the same equilibrium to
+// round-off in fewer iterations. The committed state's path is not a warm start, and a revert
+// forgets the trial state.
+TEST(RevMaterialPointNewton, WarmStartFromTheLastTrialEquilibrium) {
+  const auto& p = test::relaxed_packing();
+  const Rev5 r = rev5();
+  CosseratKinematics k = mixed_increment(p.mean_diameter); // a load step's strain, 1e-3
+  k.strain *= 10;
+  k.curvature *= 10;
+  CosseratKinematics k2 = k;
+  k2.strain *= 1.01;
+  k2.curvature *= 1.01;
+  coupling::RevMaterialResponse cold, warm;
+  for (const bool on : {false, true}) {
+    coupling::RevMaterialParameters par;
+    par.warm_start = on;
+    RevMaterialPoint point(p.sample, r.basis, r.radius, par);
+    const coupling::RevMaterialResponse first = point.evaluate(k, true);
+    ASSERT_TRUE(first.converged);
+    EXPECT_FALSE(first.warm_started); // nothing of this increment yet
+    (on ? warm : cold) = point.evaluate(k2, true);
+    ASSERT_TRUE((on ? warm : cold).converged) << on;
+    EXPECT_EQ((on ? warm : cold).warm_started, on);
+    if (on) { // after a revert the REV starts from its committed state again
+      point.revert();
+      const coupling::RevMaterialResponse again = point.evaluate(k2, true);
+      EXPECT_FALSE(again.warm_started);
+      EXPECT_EQ(again.average.stress, cold.average.stress);
+      EXPECT_EQ(again.newton_iterations, cold.newton_iterations);
+    }
+  }
+  EXPECT_LT(relative_difference(warm.average, cold.average, p.mean_diameter), 1e-9);
+  EXPECT_LE((warm.tangent - cold.tangent).norm(), 1e-6 * cold.tangent.norm());
+  EXPECT_LT(warm.newton_iterations, cold.newton_iterations);
+}
+
 TEST(RevMaterialPointNewton, RattlersAreRegularizedWithoutChangingTheAverages) {
   // The source with the basis grain shrunk to 95 % about its centre: it touches nothing.
   const auto& p = test::relaxed_packing();

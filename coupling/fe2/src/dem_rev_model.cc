@@ -96,6 +96,11 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "the step, and that Newton and the substeps cannot take, descends from that "
                     "relaxed state moved to the new strains (it has rearranged already), and "
                     "from the affine predictor only if that fails.");
+  prm.declare_entry("Warm start", "false", P::Bool(),
+                    "Newton is tried first from the REV's trial state of the previous Newton "
+                    "iteration of the step, if that was a Newton equilibrium, moved to the new "
+                    "strains (fewer iterations than from the committed state); where it fails, "
+                    "the REV starts from its committed state as without it.");
   prm.declare_entry("Flow iterations", "0", P::Integer(),
                     "periodic and minimal with Relaxation = descent: an REV for which no "
                     "acceptable static state is found flows; it answers with its state after "
@@ -161,6 +166,7 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.descent_stall_ratio >= 0 && r.descent_stall_ratio < 1, "Descent stall ratio",
         "must be in [0, 1)");
   r.descend_from_relaxed = prm.get_bool("Descend from relaxed");
+  r.warm_start = prm.get_bool("Warm start");
   max_strain_increment_ = prm.get_double("Max strain increment");
   check(max_strain_increment_ >= 0, "Max strain increment", "must be >= 0");
   r.flow_iterations = prm.get_integer("Flow iterations");

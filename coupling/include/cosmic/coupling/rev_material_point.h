@@ -159,6 +159,13 @@ struct RevMaterialParameters {
   /// descent starts from the last relaxed state moved to the new kinematics, and from the
   /// predictor only if it ends without an acceptable state.
   bool descend_from_relaxed = false;
+  /// Newton is tried first from the last trial state of the increment if that was a
+  /// Newton-converged, stable equilibrium (an earlier iteration of the macro Newton, not the
+  /// committed state), moved affinely to the new kinematics: the macro Newton's later iterates
+  /// differ by small corrections, and from there Newton needs fewer iterations than from the
+  /// committed state. Where it fails, the chain goes on from the committed state as without it.
+  /// Deterministic: the macro iterations are; a commit or revert forgets the state.
+  bool warm_start = false;
   /// P and T with relaxation = descent: an REV for which the whole chain finds no acceptable
   /// static state (it flows: an REV_5 sheared by a third under P) answers with its state after
   /// exactly this many descent evaluations from the predictor, not in equilibrium, and with the
@@ -222,6 +229,7 @@ struct RevMaterialResponse {
   bool condensed_tangent = false; ///< the tangent is the condensed one (else finite differences)
   int substeps = 1;               ///< P and T: the substeps Newton needed
   bool reused_relaxed = false;    ///< Newton from the last relaxed state took it (reuse_relaxed)
+  bool warm_started = false;      ///< Newton from the last trial equilibrium took it (warm_start)
   int saddle_escapes = 0;         ///< descents moved off a saddle (max_saddle_escapes)
   /// The last static solve: converged, and the smallest / largest pivot of the symmetric part
   /// of its reduced stiffness (negative: unstable).
@@ -328,6 +336,11 @@ private:
   Eigen::VectorXd relaxed_q_;
   CosseratKinematics relaxed_kinematics_;
   bool relaxed_valid_ = false;
+  /// The last trial state of the increment if it is a Newton equilibrium, and its kinematics
+  /// (warm_start).
+  Eigen::VectorXd warm_q_;
+  CosseratKinematics warm_kinematics_;
+  bool warm_valid_ = false;
   std::vector<int> boundary_;      ///< REV-sample ids of the boundary particles
   std::vector<char> on_boundary_;  ///< per REV grain: is a boundary particle
   std::vector<Vec2> boundary_ref_; ///< their X^p: source centre relative to the basis grain
