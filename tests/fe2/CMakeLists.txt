@@ -112,3 +112,10 @@ add_test(NAME app.fe2_biaxial.signal_checkpoint_restart
 set_tests_properties(app.fe2_biaxial.signal_checkpoint_restart PROPERTIES
                      ENVIRONMENT "${_fe2_env}" FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300
                      PROCESSORS 2)
+
+# The main job's DEM subsection describes the pure-DEM reference's specimen (the input of
+# scripts/run-fe2.sh's reference run): otherwise FE2 refuses that run's consolidated state.
+add_test(NAME app.fe2_biaxial.dem_subsection_matches_reference
+         COMMAND ${COSMIC_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_dem_subsection.py
+                 $<TARGET_FILE:dem_biaxial> ${PROJECT_SOURCE_DIR}/apps/dem/dem_biaxial.prm
+                 ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_biaxial.prm)
