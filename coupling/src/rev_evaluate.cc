@@ -175,7 +175,7 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       // The last trial equilibrium of the increment moved to k (warm_start): a later macro
       // iterate differs from the one it answered by a small correction.
       Eigen::VectorXd q;
-      if (params_.warm_start && warm_valid_) {
+      if (warm_valid_) { // set only with warm_start
         q = warm_q_;
         predict(q, warm_kinematics_, k);
         try_newton(q, RevSolvePath::newton);
