@@ -127,6 +127,10 @@ TEST(RevMaterialPoint, SavedStateContinuesBitIdentically) {
   RevMaterialPoint copy(p.sample, r.basis, r.radius, params);
   copy.load(state);
   EXPECT_EQ(copy.committed_kinematics().strain, k.strain);
+  // The damping of the dynamics fallback is the constructor's, not written with the grains.
+  ASSERT_GT(point.committed_state().background_damping(), 0.0);
+  EXPECT_EQ(copy.committed_state().background_damping(),
+            point.committed_state().background_damping());
   CosseratKinematics next = k;
   next.strain(1, 1) -= 2e-4;
   const auto& a = point.evaluate(next, true);

@@ -269,6 +269,34 @@ public:
   /// state does not fit this REV (another grain count).
   void load(std::istream& is);
 
+  /// For evaluating this point in another process, in an REV constructed from the same
+  /// source, basis and parameters (FE2's balance of ranks): what evaluate() reads (the committed
+  /// state and the search memory) and what it leaves (the trial state, its response and the
+  /// search memory). load_evaluation_input() there, evaluate(), save_evaluation_output(), and
+  /// load_evaluation_output() here leave this point as evaluate() here would, bit for bit.
+  /// Throws std::runtime_error on data that do not fit this REV.
+  void save_evaluation_input(std::ostream& os) const;
+  void load_evaluation_input(std::istream& is);
+  void save_evaluation_output(std::ostream& os) const;
+  void load_evaluation_output(std::istream& is);
+
+  /// What evaluate() remembers of the increment beside the trial state, and starts from: the
+  /// last relaxed state (reuse_relaxed) and the last Newton equilibrium (warm_start). FE2
+  /// restores it where an evaluation failed, so that a failed evaluation leaves no trace
+  /// whichever points it reached.
+  struct SearchMemory {
+    Eigen::VectorXd relaxed_q, warm_q;
+    CosseratKinematics relaxed_kinematics, warm_kinematics;
+    bool relaxed_valid = false, warm_valid = false;
+  };
+  SearchMemory search_memory() const {
+    return {relaxed_q_,       warm_q_,        relaxed_kinematics_,
+            warm_kinematics_, relaxed_valid_, warm_valid_};
+  }
+  void set_search_memory(const SearchMemory& m);
+  /// The response of the last evaluate().
+  const RevMaterialResponse& response() const { return response_; }
+
   /// (T11, T12, T21, T22, m1, m2) of an average: the rows of the tangent.
   static Eigen::Matrix<double, 6, 1> components(const RevResult& r);
 
