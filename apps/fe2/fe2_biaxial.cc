@@ -214,6 +214,8 @@ int run(int argc, char** argv) {
 
   auto* rev_model = dynamic_cast<fe2::DemRevModel*>(model.get());
   if (rev_model)
+    rev_model->set_communicator(comm);
+  if (rev_model)
     rev_model->set_source(std::make_shared<const micro::Sample>(
                               micro::sample_from_snapshot(dem, source.snapshot, true)),
                           micro::Vec2(source.box[0], source.box[2]));

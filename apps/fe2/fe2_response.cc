@@ -18,7 +18,7 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
          "cutbacks,"
          "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
-         "rev_seconds,rev_load_imbalance,rev_flowing\n";
+         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 
@@ -99,6 +99,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     r.rev_fallbacks = sum(t.fallbacks - seen_.fallbacks, comm);
     r.rev_quasi_static = sum(t.quasi_static - seen_.quasi_static, comm);
     r.rev_flowing = sum(t.flowing - seen_.flowing, comm);
+    r.rev_moved = sum(t.imported - seen_.imported, comm);
     r.rev_dem_steps = static_cast<long long>(
         sum(static_cast<double>(t.dem_steps - seen_.dem_steps), comm)); // exact below 2^53
     const double mine = t.seconds - seen_.seconds;
@@ -115,7 +116,8 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << ',' << info.newton.stalled << ',' << info.newton.extrapolated << std::setprecision(12)
       << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
       << r.rev_quasi_static << ',' << r.rev_dem_steps << ',' << std::setprecision(6)
-      << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing << '\n';
+      << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing << ',' << r.rev_moved
+      << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

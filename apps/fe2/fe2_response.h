@@ -17,6 +17,8 @@ struct Fe2Row {
   double coupling_rms = 0; ///< RMS of the Cosserat regularization's skew stress [Pa]
   std::size_t rev_evaluations = 0, rev_newton_iterations = 0, rev_fallbacks = 0,
               rev_quasi_static = 0, rev_flowing = 0;
+  /// REV evaluations made on another rank than the point's own (Balance ranks)
+  std::size_t rev_moved = 0;
   long long rev_dem_steps = 0;
   double rev_seconds = 0, rev_imbalance = 0; ///< max over ranks; max / mean over ranks
 };

@@ -4,6 +4,7 @@
 # (a static initialiser), in the executable.
 add_library(cosmic_fe2 STATIC
   src/dem_rev_model.cc
+  src/rank_balance.cc
   src/source_specimen.cc
 )
 add_library(cosmic::fe2 ALIAS cosmic_fe2)

@@ -5,6 +5,17 @@ target_link_libraries(test_fe2 PRIVATE cosmic::fe2 cosmic::test_common GTest::gt
 gtest_discover_tests(test_fe2 TEST_PREFIX fe2. DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "${_fe2_env}")
 
+# Work sharing between ranks (Balance ranks), on 2 ranks.
+add_executable(test_fe2_parallel test_rank_balance.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
+target_link_libraries(test_fe2_parallel PRIVATE cosmic::fe2 cosmic::test_common GTest::gtest
+                      cosmic::warnings)
+find_program(COSMIC_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+add_test(NAME fe2.parallel.np2
+         COMMAND ${COSMIC_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+                 $<TARGET_FILE:test_fe2_parallel>)
+set_tests_properties(fe2.parallel.np2 PROPERTIES ENVIRONMENT "${_fe2_env}" TIMEOUT 180
+                     PROCESSORS 2)
+
 # The small FE2 run on 1 and 2 ranks: confined first row, compressed later rows, 1 rank = 2.
 set(work ${CMAKE_CURRENT_BINARY_DIR})
 set(small ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_small.prm)

@@ -156,6 +156,47 @@ TEST(DemRevModel, BlowUpIsAConstitutiveFailureThatLeavesNoTrace) {
   EXPECT_EQ(first.dstress_dstrain[1], again.dstress_dstrain[1]);
 }
 
+// An evaluation that fails at a point after others have been searched leaves no trace in them:
+// with warm starts, the next evaluation answers as if the failed one had not happened (the
+// points it reached would otherwise start from its states), bit for bit.
+TEST(DemRevModel, FailedEvaluationLeavesNoTraceInTheWarmStarts) {
+  const micro::Sample& s = *source();
+  const int basis = micro::central_grain(s);
+  std::vector<macro::Point<2>> x;
+  for (int k = -1; k <= 1; ++k)
+    x.push_back(macro::Point<2>(s.position(basis).x() + k * 2e-3, s.position(basis).y()));
+  const auto make = [&] {
+    fe2::DemRevModel m;
+    coupling::RevMaterialParameters p;
+    p.stress = coupling::RevStressDefinition::rim_half;
+    p.warm_start = true;
+    m.set_parameters(5, p, 1);
+    m.set_source(source(), micro::Vec2(0, 0));
+    m.initialize(x);
+    return m;
+  };
+  auto m = make(), reference = make();
+  std::vector<macro::ConstitutiveOutputs> out(2);
+  for (auto& o : out)
+    o.resize(x.size());
+  m.evaluate(inputs(x, 0, -1e-4, 0), out[0]);
+  reference.evaluate(inputs(x, 0, -1e-4, 0), out[1]);
+  // The first two points are searched at other strains, the last is crushed.
+  macro::ConstitutiveInputs failing = inputs(x, 0.5e-4, -3e-4, 1e-4);
+  failing.strain[2] = inputs(x, -0.4, -0.4, 0).strain[2];
+  EXPECT_THROW(m.evaluate(failing, out[0]), macro::ConstitutiveFailure);
+  EXPECT_EQ(m.last_statistics().evaluations, 3u);
+  const auto next = inputs(x, 0.1e-4, -1.5e-4, 0);
+  m.evaluate(next, out[0]);
+  reference.evaluate(next, out[1]);
+  EXPECT_EQ(m.last_statistics().newton_iterations, reference.last_statistics().newton_iterations);
+  for (std::size_t q = 0; q < x.size(); ++q) {
+    EXPECT_TRUE(m.response(q).warm_started) << "point " << q;
+    EXPECT_EQ(out[0].stress[q], out[1].stress[q]) << "point " << q;
+    EXPECT_EQ(out[0].dstress_dstrain[q], out[1].dstress_dstrain[q]) << "point " << q;
+  }
+}
+
 // A point asked a strain increment above `Max strain increment` fails at once, naming the
 // limit, without searching (the REV's trial state is not touched: the next evaluation within the
 // limit answers as if the refused one had not happened).

@@ -6,10 +6,10 @@ set(_macro_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NU
 add_executable(test_macro_constitutive test_constitutive.cc)
 target_link_libraries(test_macro_constitutive PRIVATE cosmic::macro GTest::gtest_main)
 
-add_executable(test_macro_fe test_exact_solutions.cc test_solver.cc test_predictor.cc test_regularization.cc mpi_main.cc)
+add_executable(test_macro_fe test_exact_solutions.cc test_solver.cc test_predictor.cc test_regularization.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
 target_link_libraries(test_macro_fe PRIVATE cosmic::macro GTest::gtest)
 
-add_executable(test_macro_parallel test_parallel.cc mpi_main.cc)
+add_executable(test_macro_parallel test_parallel.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
 target_link_libraries(test_macro_parallel PRIVATE cosmic::macro GTest::gtest)
 
 # One ctest entry per TEST(Suite, Case) of the executable's sources, found by scanning them

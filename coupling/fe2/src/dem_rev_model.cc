@@ -2,6 +2,7 @@
 #include <atomic>
 #include <chrono>
 #include <cosmic/fe2/dem_rev_model.h>
+#include <cosmic/micro/binary_io.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,7 +37,72 @@ void store(const coupling::RevMaterialResponse& r, std::size_t q, macro::Constit
   }
 }
 
+/// Why a response cannot be used by the macro model (empty: it can).
+std::string unusable(const coupling::RevMaterialResponse& r) {
+  if (!r.converged && !r.flowing)
+    return "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
+           ", path " + to_string(r.path) + ", last Newton " +
+           (r.newton_converged ? "converged" : "unconverged") + " at residual " +
+           std::to_string(r.newton_residual) + ", min pivot ratio " +
+           std::to_string(r.min_pivot_ratio) + ")";
+  if (r.average.status != coupling::RevStatus::ok)
+    return std::string("no averages (") + coupling::to_string(r.average.status) + ")";
+  if (!r.tangent.allFinite())
+    return "non-finite tangent";
+  return {};
+}
+
+/// Evaluates `point` at k with its tangent: why it failed (empty: usable) and how long it took.
+std::string evaluate_rev(coupling::RevMaterialPoint& point, const coupling::CosseratKinematics& k,
+                         double& seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string why;
+  try {
+    why = unusable(point.evaluate(k, true));
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return why;
+}
+
 } // namespace
+
+void DemRevModel::evaluate_point(std::size_t q, const coupling::CosseratKinematics& k,
+                                 std::string& why) {
+  why = evaluate_rev(points_[q], k, point_seconds_[q]);
+  responses_[q] = points_[q].response();
+}
+
+void DemRevModel::evaluate_packed(const std::string& in, std::string& out) {
+  std::istringstream is(in);
+  std::int32_t basis = 0;
+  std::uint8_t held = 0;
+  coupling::CosseratKinematics k;
+  micro::binary::get(is, basis, "REV basis grain");
+  micro::binary::get(is, held, "REV constraint");
+  micro::binary::get(is, k, "REV kinematics");
+  auto it = replicas_.find({basis, held != 0});
+  if (it == replicas_.end()) {
+    coupling::RevMaterialParameters p = rev_;
+    if (held)
+      p.boundary = coupling::RevBoundary::affine;
+    const double radius = 0.5 * rev_size_ * source_->mean_equal_area_diameter();
+    it = replicas_
+             .emplace(std::make_pair(basis, held != 0),
+                      coupling::RevMaterialPoint(*source_, basis, radius, p))
+             .first;
+  }
+  coupling::RevMaterialPoint& point = it->second;
+  point.load_evaluation_input(is);
+  double seconds = 0;
+  const std::string why = evaluate_rev(point, k, seconds);
+  std::ostringstream os;
+  micro::binary::put(os, seconds);
+  micro::binary::put(os, std::vector<char>(why.begin(), why.end()));
+  point.save_evaluation_output(os);
+  out += os.str();
+}
 
 void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
   namespace P = dealii::Patterns;
@@ -130,6 +196,11 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "the confinement), >= 0; 0: never.");
   prm.declare_entry("Threads", "1", P::Integer(),
                     "OpenMP threads per MPI rank for the REVs of the rank, >= 1.");
+  prm.declare_entry("Balance ranks", "true", P::Bool(),
+                    "With Threads = 1 on several MPI ranks: a rank done with its REVs in a "
+                    "Newton iteration evaluates REVs of the ranks that are not (each answers as "
+                    "it would on its own rank, bit for bit; docs/fe2.md). false: every rank "
+                    "evaluates its own and waits for the slowest.");
 }
 
 void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
@@ -177,12 +248,13 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
-  set_parameters(n, r, threads, max_strain_increment_);
+  set_parameters(n, r, threads, max_strain_increment_, prm.get_bool("Balance ranks"));
 }
 
 void DemRevModel::set_parameters(int rev_size, const coupling::RevMaterialParameters& rev,
-                                 int threads, double max_strain_increment) {
+                                 int threads, double max_strain_increment, bool balance_ranks) {
   max_strain_increment_ = max_strain_increment;
+  balance_ranks_ = balance_ranks;
   rev_size_ = rev_size;
   rev_ = rev;
   threads_ = threads;
@@ -192,6 +264,10 @@ void DemRevModel::set_source(std::shared_ptr<const micro::Sample> specimen,
                              const micro::Vec2& offset) {
   source_ = std::move(specimen);
   offset_ = offset;
+}
+
+void DemRevModel::set_communicator(MPI_Comm comm) {
+  balance_ = std::make_unique<RankBalance>(comm);
 }
 
 void DemRevModel::initialize(std::size_t) {
@@ -249,6 +325,8 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
     points_.push_back(std::move(*p));
   }
   responses_.assign(n, coupling::RevMaterialResponse{});
+  point_seconds_.assign(n, 0.0);
+  replicas_.clear();
 }
 
 void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) {
@@ -277,65 +355,119 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
        << ": " << why;
     return os.str();
   };
-  // A point asked more than the limit fails the evaluation before any REV searches: the
-  // iterate is one the step will be cut back from.
+  // A point asked more than the limit fails the evaluation before any REV of the rank searches:
+  // the iterate is one the step will be cut back from. With the balance of ranks the rank still
+  // takes its part in the exchange (the others' points), as every rank must.
+  std::string refused;
   if (max_strain_increment_ > 0) {
-    for (std::size_t q = 0; q < n; ++q) {
+    for (std::size_t q = 0; q < n && refused.empty(); ++q) {
       const double increment = points_[q].strain_increment(kinematics(q));
-      if (increment > max_strain_increment_) {
-        statistics_ = RevStatistics{};
-        throw macro::ConstitutiveFailure(
-            describe(q, "strain increment " + std::to_string(increment) +
-                            " from the committed state exceeds Max strain increment " +
-                            std::to_string(max_strain_increment_)));
-      }
+      if (increment > max_strain_increment_)
+        refused = describe(q, "strain increment " + std::to_string(increment) +
+                                  " from the committed state exceeds Max strain increment " +
+                                  std::to_string(max_strain_increment_));
     }
   }
-  std::string failure;
-  // After a failure the rest of the points are not searched: the step is cut back.
+  if (!refused.empty() && !balanced()) {
+    statistics_ = RevStatistics{};
+    throw macro::ConstitutiveFailure(refused);
+  }
+  // Each point's search memory, restored if the evaluation fails on this rank: a failed
+  // evaluation then leaves no trace, whichever points it reached (the threads' and the ranks'
+  // order of work differ from run to run).
+  std::vector<coupling::RevMaterialPoint::SearchMemory> memory(n);
+  for (std::size_t q = 0; q < n; ++q)
+    memory[q] = points_[q].search_memory();
+  // After a failure the rest of this rank's points are not searched: the step is cut back.
   std::atomic<bool> failed{false};
-  double slowest = 0;
-  std::size_t evaluated = 0; // the points searched (not skipped after a failure)
-#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_) reduction(max : slowest) \
-    reduction(+ : evaluated)
-  for (std::size_t q = 0; q < n; ++q) {
-    if (failed.load(std::memory_order_relaxed)) {
-      responses_[q] = coupling::RevMaterialResponse{};
-      continue;
-    }
-    const auto tq = std::chrono::steady_clock::now();
-    ++evaluated;
-    std::string why;
-    try {
-      responses_[q] = points_[q].evaluate(kinematics(q), true);
-      const auto& r = responses_[q];
-      if (!r.converged && !r.flowing)
-        why = "no equilibrium (unbalanced force ratio " + std::to_string(r.unbalanced_force_ratio) +
-              ", path " + to_string(r.path) + ", last Newton " +
-              (r.newton_converged ? "converged" : "unconverged") + " at residual " +
-              std::to_string(r.newton_residual) + ", min pivot ratio " +
-              std::to_string(r.min_pivot_ratio) + ")";
-      else if (r.average.status != coupling::RevStatus::ok)
-        why = std::string("no averages (") + coupling::to_string(r.average.status) + ")";
-      else if (!r.tangent.allFinite())
-        why = "non-finite tangent";
-      else
-        store(r, q, out);
-    } catch (const std::exception& e) {
-      why = e.what();
-    }
-    if (!why.empty()) {
+  std::vector<std::string> why(n);
+  std::vector<char> evaluated(n, 0); // searched here or elsewhere (not skipped after a failure)
+  const auto take = [&](std::size_t q) {
+    evaluated[q] = 1;
+    if (!why[q].empty())
       failed.store(true, std::memory_order_relaxed);
-      const std::string message = describe(q, why);
-#pragma omp critical(dem_rev_failure)
-      if (failure.empty())
-        failure = message;
+  };
+  RankBalanceStatistics shared;
+  if (balanced()) {
+    // The most expensive points of the last evaluation first; another rank takes every second.
+    std::vector<std::size_t> order(n);
+    for (std::size_t q = 0; q < n; ++q)
+      order[q] = q;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return point_seconds_[a] > point_seconds_[b];
+    });
+    RankBalance::Callbacks c;
+    c.evaluate = [&](std::size_t q) {
+      if (failed.load(std::memory_order_relaxed)) {
+        responses_[q] = coupling::RevMaterialResponse{};
+        return;
+      }
+      evaluate_point(q, kinematics(q), why[q]);
+      take(q);
+    };
+    c.pack = [&](std::size_t q, std::string& out) {
+      std::ostringstream os;
+      micro::binary::put(os, std::int32_t(basis_[q]));
+      micro::binary::put(os, std::uint8_t(points_[q].boundary() != rev_.boundary));
+      micro::binary::put(os, kinematics(q));
+      points_[q].save_evaluation_input(os);
+      out += os.str();
+    };
+    c.evaluate_packed = [&](const std::string& in, std::string& out) { evaluate_packed(in, out); };
+    c.unpack = [&](std::size_t q, const std::string& result) {
+      std::istringstream is(result);
+      micro::binary::get(is, point_seconds_[q], "REV seconds");
+      std::vector<char> error;
+      micro::binary::get(is, error, "REV failure");
+      points_[q].load_evaluation_output(is);
+      responses_[q] = points_[q].response();
+      why[q].assign(error.begin(), error.end());
+      if (why[q].empty())
+        why[q] = unusable(responses_[q]);
+      take(q);
+    };
+    if (!refused.empty())
+      order.clear();
+    shared = balance_->run(order, c);
+    if (!refused.empty()) {
+      statistics_ = RevStatistics{};
+      statistics_.imported = shared.imported;
+      throw macro::ConstitutiveFailure(refused);
     }
-    slowest = std::max(
-        slowest, std::chrono::duration<double>(std::chrono::steady_clock::now() - tq).count());
+  } else {
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_)
+    for (std::size_t q = 0; q < n; ++q) {
+      if (failed.load(std::memory_order_relaxed)) {
+        responses_[q] = coupling::RevMaterialResponse{};
+        continue;
+      }
+      evaluate_point(q, kinematics(q), why[q]);
+      take(q);
+    }
   }
+  // The first failing point by number names the failure; the others are stored.
+  std::string failure;
+  std::size_t searched = 0;
+  double slowest = 0;
+  for (std::size_t q = 0; q < n; ++q) {
+    if (!evaluated[q])
+      continue;
+    ++searched;
+    slowest = std::max(slowest, point_seconds_[q]);
+    if (!why[q].empty()) {
+      if (failure.empty())
+        failure = describe(q, why[q]);
+    } else {
+      store(responses_[q], q, out);
+    }
+  }
+  if (!failure.empty())
+    for (std::size_t q = 0; q < n; ++q)
+      points_[q].set_search_memory(memory[q]);
   statistics_ = RevStatistics{};
-  statistics_.evaluations = evaluated;
+  statistics_.evaluations = searched;
+  statistics_.exported = shared.exported;
+  statistics_.imported = shared.imported;
   for (const auto& r : responses_) {
     statistics_.newton_iterations += r.newton_iterations;
     statistics_.fallbacks += r.fallback;
@@ -354,6 +486,8 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   totals_.dem_steps += statistics_.dem_steps;
   totals_.seconds += statistics_.seconds;
   totals_.max_point_seconds = std::max(totals_.max_point_seconds, slowest);
+  totals_.exported += statistics_.exported;
+  totals_.imported += statistics_.imported;
   if (!failure.empty())
     throw macro::ConstitutiveFailure(failure);
 }

@@ -11,15 +11,22 @@
 /// - Kinematics: the macro strain gamma and curvature kappa of the point drive its REV
 ///   (total, from the consolidated state); the REV answers with <T>, <m> and its tangent.
 /// - The points of a rank are evaluated in parallel with OpenMP (`Threads`, default 1: one per
-///   MPI rank). A blow-up, or an REV that reaches no equilibrium (and does not flow, see
-///   `Flow iterations`), is a ConstitutiveFailure naming the point: the load step is cut back.
-///   commit() / revert() reach every REV.
+///   MPI rank). With one thread per rank and a communicator (set_communicator), a rank that is
+///   done with its points evaluates points of the ranks that are not (`Balance ranks`,
+///   rank_balance.h): each point answers what it would answer at home, bit for bit.
+/// - A blow-up, or an REV that reaches no equilibrium (and does not flow, see `Flow
+///   iterations`), is a ConstitutiveFailure naming the point: the load step is cut back. A
+///   failed evaluation leaves no trace in the points (their search memory is restored), so
+///   that what follows does not depend on which points it reached. commit() / revert() reach
+///   every REV.
 
 #include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/fe2/rank_balance.h>
 #include <cosmic/macro/constitutive_model.h>
 #include <cosmic/macro/field_output.h>
 #include <cosmic/micro/sample.h>
 #include <limits>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -35,6 +42,8 @@ struct RevStatistics {
   std::int64_t dem_steps = 0;   ///< of the dynamics (fallbacks, or solver dynamic)
   double seconds = 0;           ///< wall time of the evaluation
   double max_point_seconds = 0; ///< the slowest point
+  std::size_t exported = 0;     ///< points of this rank evaluated by another (Balance ranks)
+  std::size_t imported = 0;     ///< points of other ranks evaluated here
 };
 
 class DemRevModel : public macro::ConstitutiveModel {
@@ -45,9 +54,12 @@ public:
   /// The consolidated specimen and the shift from the macro frame to its frame. Must be
   /// called before initialize().
   void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset);
+  /// Collective over `comm`: the ranks whose points this model's instances on the other ranks
+  /// hold, for `Balance ranks`. Without it (or on one rank) every rank evaluates its own.
+  void set_communicator(MPI_Comm comm);
   /// Sets the parameters directly (tests and tools); `max_strain_increment` as the entry.
   void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads,
-                      double max_strain_increment = 0);
+                      double max_strain_increment = 0, bool balance_ranks = true);
 
   /// Refuses: the REVs need the points' positions.
   void initialize(std::size_t n_points) override;
@@ -79,6 +91,15 @@ public:
   const coupling::RevMaterialParameters& rev_parameters() const { return rev_; }
 
 private:
+  /// Evaluates point q here: responses_[q], why[q] (empty: usable), point_seconds_[q].
+  void evaluate_point(std::size_t q, const coupling::CosseratKinematics& k, std::string& why);
+  /// Another rank's point, packed by RankBalance (basis grain, constraint, kinematics, input
+  /// state), evaluated in a replica of it; appends the result (seconds, failure, output state).
+  void evaluate_packed(const std::string& in, std::string& out);
+  bool balanced() const {
+    return balance_ranks_ && balance_ && balance_->size() > 1 && threads_ == 1;
+  }
+
   std::shared_ptr<const micro::Sample> source_;
   micro::Vec2 offset_{0, 0};
   int rev_size_ = 5;
@@ -90,6 +111,11 @@ private:
   RevStatistics statistics_, totals_;
   std::size_t affine_fallback_points_ = 0;
   double max_strain_increment_ = 0; ///< `Max strain increment` (0: none)
+  bool balance_ranks_ = true;       ///< `Balance ranks`
+  std::unique_ptr<RankBalance> balance_;
+  std::vector<double> point_seconds_; ///< of each point's last evaluation: the order of the next
+  /// REVs of other ranks' points evaluated here, by basis grain and whether the REV keeps D.
+  std::map<std::pair<int, bool>, coupling::RevMaterialPoint> replicas_;
 };
 
 } // namespace cosmic::fe2
