@@ -34,12 +34,21 @@ mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 # Open MPI binds a run of 1 or 2 ranks to one core per rank: one rank with 'Dem rev/Threads'
 # above 1 would run all its threads on one core.
 [ "${COSMIC_RANKS:-2}" = 1 ] && mpi+=(--bind-to none)
-# Ctrl-C: the ranks finish their load step and write a checkpoint (continue with --restart);
-# mpirun gives them this many seconds before it kills them (its default is 1 s).
-export OMPI_MCA_odls_base_sigkill_timeout=${OMPI_MCA_odls_base_sigkill_timeout:-120}
+# Ctrl-C: the ranks finish their load step and write a checkpoint (continue with --restart).
+# mpirun runs in a session of its own, so that the terminal's SIGINT reaches this script only,
+# which passes it on as SIGUSR1: mpirun forwards that to the ranks without killing them. (On
+# SIGINT mpirun would kill them after odls_base_sigkill_timeout seconds, and a long timeout
+# makes it wait twice that after any rank's non-zero exit, even a finished one.)
 echo "== FE2: ${mpi[*]} build/apps/fe2/fe2_biaxial $prm $*"
 status=0
-OMP_NUM_THREADS=1 "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" || status=$?
+OMP_NUM_THREADS=1 setsid "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" </dev/null &
+fe2=$!
+trap 'echo "== stopping at the end of the load step (checkpoint; continue with --restart)"; kill -USR1 "$fe2" 2>/dev/null || true' INT TERM
+while true; do
+  if wait "$fe2"; then status=0; else status=$?; fi
+  kill -0 "$fe2" 2>/dev/null || break # a trapped signal interrupted the wait: wait again
+done
+trap - INT TERM
 out=$(sed -n '/^subsection Output/,/^end/s/^ *set Directory *= *//p' "$prm" | tail -n 1)
 out=${out:-output/fe2_biaxial}
 /usr/bin/python3 scripts/compare_fe2_dem.py "$out" "$dem_out" -o "$out/comparison.png" \
