@@ -75,33 +75,43 @@ void DemRevModel::evaluate_point(std::size_t q, const coupling::CosseratKinemati
 }
 
 void DemRevModel::evaluate_packed(const std::string& in, std::string& out) {
-  std::istringstream is(in);
-  std::int32_t basis = 0;
-  std::uint8_t held = 0;
-  coupling::CosseratKinematics k;
-  micro::binary::get(is, basis, "REV basis grain");
-  micro::binary::get(is, held, "REV constraint");
-  micro::binary::get(is, k, "REV kinematics");
-  auto it = replicas_.find({basis, held != 0});
-  if (it == replicas_.end()) {
-    coupling::RevMaterialParameters p = rev_;
-    if (held)
-      p.boundary = coupling::RevBoundary::affine;
-    const double radius = 0.5 * rev_size_ * source_->mean_equal_area_diameter();
-    it = replicas_
-             .emplace(std::make_pair(basis, held != 0),
-                      coupling::RevMaterialPoint(*source_, basis, radius, p))
-             .first;
-  }
-  coupling::RevMaterialPoint& point = it->second;
-  point.load_evaluation_input(is);
+  // What fails here (a replica that cannot be cut, data that do not fit) is the point's
+  // failure, reported to its owner without a state: RankBalance's callbacks must not throw.
   double seconds = 0;
-  const std::string why = evaluate_rev(point, k, seconds);
+  std::string why;
+  std::ostringstream state;
+  try {
+    std::istringstream is(in);
+    std::int32_t basis = 0;
+    std::uint8_t held = 0;
+    coupling::CosseratKinematics k;
+    micro::binary::get(is, basis, "REV basis grain");
+    micro::binary::get(is, held, "REV constraint");
+    micro::binary::get(is, k, "REV kinematics");
+    auto it = replicas_.find({basis, held != 0});
+    if (it == replicas_.end()) {
+      coupling::RevMaterialParameters p = rev_;
+      if (held)
+        p.boundary = coupling::RevBoundary::affine;
+      const double radius = 0.5 * rev_size_ * source_->mean_equal_area_diameter();
+      it = replicas_
+               .emplace(std::make_pair(basis, held != 0),
+                        coupling::RevMaterialPoint(*source_, basis, radius, p))
+               .first;
+    }
+    coupling::RevMaterialPoint& point = it->second;
+    point.load_evaluation_input(is);
+    why = evaluate_rev(point, k, seconds);
+    point.save_evaluation_output(state);
+  } catch (const std::exception& e) {
+    why = std::string("on another rank: ") + e.what();
+    state.str("");
+  }
   std::ostringstream os;
   micro::binary::put(os, seconds);
   micro::binary::put(os, std::vector<char>(why.begin(), why.end()));
-  point.save_evaluation_output(os);
   out += os.str();
+  out += state.str();
 }
 
 void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
@@ -419,8 +429,12 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
       micro::binary::get(is, point_seconds_[q], "REV seconds");
       std::vector<char> error;
       micro::binary::get(is, error, "REV failure");
-      points_[q].load_evaluation_output(is);
-      responses_[q] = points_[q].response();
+      if (is.peek() != std::char_traits<char>::eof()) { // else it failed before evaluating
+        points_[q].load_evaluation_output(is);
+        responses_[q] = points_[q].response();
+      } else {
+        responses_[q] = coupling::RevMaterialResponse{};
+      }
       why[q].assign(error.begin(), error.end());
       if (why[q].empty())
         why[q] = unusable(responses_[q]);
