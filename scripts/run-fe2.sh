@@ -35,10 +35,10 @@ mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 # above 1 would run all its threads on one core.
 [ "${COSMIC_RANKS:-2}" = 1 ] && mpi+=(--bind-to none)
 # Ctrl-C: the ranks finish their load step and write a checkpoint (continue with --restart).
-# mpirun runs in a session of its own, so that the terminal's SIGINT reaches this script only,
-# which passes it on as SIGUSR1: mpirun forwards that to the ranks without killing them. (On
-# SIGINT mpirun would kill them after odls_base_sigkill_timeout seconds, and a long timeout
-# makes it wait twice that after any rank's non-zero exit, even a finished one.)
+# mpirun runs in its own process group (setsid), so that the terminal's SIGINT reaches this
+# script only, which passes it on as SIGUSR1: mpirun forwards that to the ranks without killing
+# them. (On SIGINT mpirun would kill them after odls_base_sigkill_timeout seconds, and a long
+# timeout makes it wait twice that after any rank's non-zero exit, even a finished one.)
 echo "== FE2: ${mpi[*]} build/apps/fe2/fe2_biaxial $prm $*"
 status=0
 OMP_NUM_THREADS=1 setsid "${mpi[@]}" build/apps/fe2/fe2_biaxial "$prm" "$@" </dev/null &
