@@ -93,10 +93,9 @@ void DemRevModel::evaluate_packed(const std::string& in, std::string& out) {
       coupling::RevMaterialParameters p = rev_;
       if (held)
         p.boundary = coupling::RevBoundary::affine;
-      const double radius = 0.5 * rev_size_ * source_->mean_equal_area_diameter();
       it = replicas_
                .emplace(std::make_pair(basis, held != 0),
-                        coupling::RevMaterialPoint(*source_, basis, radius, p))
+                        coupling::RevMaterialPoint(*source_, basis, rev_radius(), p))
                .first;
     }
     coupling::RevMaterialPoint& point = it->second;
@@ -288,7 +287,7 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
   if (!source_)
     throw std::logic_error("DemRevModel: no source specimen (call set_source first)");
   const micro::Sample& s = *source_;
-  const double radius = 0.5 * rev_size_ * s.mean_equal_area_diameter();
+  const double radius = rev_radius();
   const std::size_t n = positions.size();
   basis_.assign(n, -1);
   for (std::size_t q = 0; q < n; ++q) {
@@ -397,6 +396,15 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     if (!why[q].empty())
       failed.store(true, std::memory_order_relaxed);
   };
+  // Point q here, unless this rank has failed already.
+  const auto search = [&](std::size_t q) {
+    if (failed.load(std::memory_order_relaxed)) {
+      responses_[q] = coupling::RevMaterialResponse{};
+      return;
+    }
+    evaluate_point(q, kinematics(q), why[q]);
+    take(q);
+  };
   RankBalanceStatistics shared;
   if (balanced()) {
     // The most expensive points of the last evaluation first; another rank takes every second.
@@ -407,14 +415,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
       return point_seconds_[a] > point_seconds_[b];
     });
     RankBalance::Callbacks c;
-    c.evaluate = [&](std::size_t q) {
-      if (failed.load(std::memory_order_relaxed)) {
-        responses_[q] = coupling::RevMaterialResponse{};
-        return;
-      }
-      evaluate_point(q, kinematics(q), why[q]);
-      take(q);
-    };
+    c.evaluate = search;
     c.pack = [&](std::size_t q, std::string& out) {
       std::ostringstream os;
       micro::binary::put(os, std::int32_t(basis_[q]));
@@ -450,14 +451,8 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     }
   } else {
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_)
-    for (std::size_t q = 0; q < n; ++q) {
-      if (failed.load(std::memory_order_relaxed)) {
-        responses_[q] = coupling::RevMaterialResponse{};
-        continue;
-      }
-      evaluate_point(q, kinematics(q), why[q]);
-      take(q);
-    }
+    for (std::size_t q = 0; q < n; ++q)
+      search(q);
   }
   // The first failing point by number names the failure; the others are stored.
   std::string failure;

@@ -96,6 +96,8 @@ private:
   /// Another rank's point, packed by RankBalance (basis grain, constraint, kinematics, input
   /// state), evaluated in a replica of it; appends the result (seconds, failure, output state).
   void evaluate_packed(const std::string& in, std::string& out);
+  /// REV_n's radius: n / 2 mean grain diameters of the source.
+  double rev_radius() const { return 0.5 * rev_size_ * source_->mean_equal_area_diameter(); }
   bool balanced() const {
     return balance_ranks_ && balance_ && balance_->size() > 1 && threads_ == 1;
   }
