@@ -13,6 +13,7 @@ add_library(cosmic_macro SHARED
   src/output_files.cc
   src/cosserat_problem.cc
   src/cosserat_newton.cc
+  src/unilateral_supports.cc
   src/redundant_direct_solver.cc
   src/nodal_values.cc
   src/biaxial_scenario.cc

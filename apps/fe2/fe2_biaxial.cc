@@ -59,6 +59,7 @@ struct Stopped {
 struct MeshParameters {
   unsigned int cells_x = 8, cells_y = 16, refinements = 0;
   bool rough_platens = false, fixed_platen_rotation = false, rigid_side_walls = true;
+  bool unilateral_side_walls = false;
 
   static void declare(dealii::ParameterHandler& prm) {
     namespace P = dealii::Patterns;
@@ -75,6 +76,11 @@ struct MeshParameters {
                       "rigid: as the DEM's side plates, one uniform u1 per wall under the force "
                       "p H (needs smooth platens); membrane: the pressure on freely deforming "
                       "lateral faces.");
+    prm.declare_entry("Side wall contact", "bonded", P::Selection("bonded|unilateral"),
+                      "With rigid side walls: bonded, every u1 DoF of a lateral face stays on "
+                      "its wall; unilateral, as the DEM's plates, which push the grains but do "
+                      "not pull them: where a wall would pull, the face leaves it, free and "
+                      "unloaded (docs/macro.md).");
     prm.leave_subsection();
   }
   void parse(dealii::ParameterHandler& prm) {
@@ -85,6 +91,7 @@ struct MeshParameters {
     rough_platens = prm.get("Platens") == "rough";
     fixed_platen_rotation = prm.get("Platen rotation") == "fixed";
     rigid_side_walls = prm.get("Side walls") == "rigid";
+    unilateral_side_walls = prm.get("Side wall contact") == "unilateral";
     prm.leave_subsection();
     if (rigid_side_walls && rough_platens)
       throw apps::InputError("Mesh/Side walls", "rigid side walls need Mesh/Platens = smooth");
@@ -209,6 +216,7 @@ int run(int argc, char** argv) {
   specimen.rough_platens = mesh.rough_platens;
   specimen.fixed_platen_rotation = mesh.fixed_platen_rotation;
   specimen.rigid_side_walls = mesh.rigid_side_walls;
+  specimen.unilateral_side_walls = mesh.unilateral_side_walls;
   specimen.confining_pressure = dem.pressure;
   specimen.platen_displacement = -dem.final_strain * box_h;
 

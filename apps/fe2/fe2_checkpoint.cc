@@ -15,7 +15,7 @@ namespace cosmic::macro {
 namespace {
 
 constexpr char magic[9] = "COSMFE2C";
-constexpr std::uint32_t version = 2; // 2: the load path's count of small steps
+constexpr std::uint32_t version = 3; // 2: the load path's count of small steps; 3: walls
 
 void put_text(std::ostream& os, const std::string& s) {
   micro::binary::put(os, std::vector<char>(s.begin(), s.end()));
@@ -136,6 +136,8 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
   std::ostringstream step(std::ios::binary);
   write_records(nodal, problem.owned_nodal_values());
   write_records(step, problem.owned_step_increment());
+  std::ostringstream released(std::ios::binary);
+  write_records(released, problem.owned_released_records());
   const std::size_t n_local = revs ? revs->size() : 0;
   for (std::size_t q = 0; q < n_local; ++q) {
     const auto& x = problem.point_inputs().position[q];
@@ -147,6 +149,7 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
   }
   const auto all_nodal = gather(comm, nodal.str());
   const auto all_step = gather(comm, step.str());
+  const auto all_released = gather(comm, released.str());
   const auto all_points = gather(comm, points.str());
   const auto n_points = dealii::Utilities::MPI::sum<std::uint64_t>(n_local, comm);
   if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
@@ -174,6 +177,8 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
       // The last step's increment, which the extrapolated predictor starts the next from.
       put_text(os, joined(all_step));
       put(os, problem.step_load_increment());
+      // The unilateral wall supports off their wall (docs/macro.md).
+      put_text(os, joined(all_released));
     });
   MPI_Barrier(comm); // the file is complete before any rank goes on (and may stop)
 }
@@ -205,14 +210,14 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
       get(is, t, "field index");
       record.pvd.emplace_back(t, get_text(is, "field index"));
     }
-    const auto records = [&](const char* what) {
+    const auto records = [&](const char* what, bool every_dof = true) {
       const std::string bytes = get_text(is, what);
       if (bytes.size() % sizeof(std::array<double, 4>) != 0)
         throw std::runtime_error(std::string(what) + " records of " + std::to_string(bytes.size()) +
                                  " bytes");
       std::vector<std::array<double, 4>> values(bytes.size() / sizeof(std::array<double, 4>));
       std::memcpy(values.data(), bytes.data(), bytes.size());
-      if (values.size() != problem.n_dofs())
+      if (every_dof && values.size() != problem.n_dofs())
         throw std::runtime_error("it holds " + std::to_string(values.size()) + " " + what +
                                  " values, this mesh has " + std::to_string(problem.n_dofs()) +
                                  " DoFs");
@@ -230,8 +235,9 @@ Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& par
     double load_increment = 0;
     get(is, load_increment, "step increment");
     problem.set_step_increment(increment, load_increment);
+    problem.set_released_records(records("released wall support", false));
     if (is.peek() != std::char_traits<char>::eof())
-      throw std::runtime_error("trailing bytes after the step increment");
+      throw std::runtime_error("trailing bytes after the released wall supports");
   } catch (const std::runtime_error& e) {
     throw fail(e.what());
   }

@@ -18,7 +18,7 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
          "cutbacks,"
          "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
-         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved\n";
+         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved,wall_released\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 
@@ -78,9 +78,16 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   const MPI_Comm comm = problem_.communicator();
   Fe2Row r;
   const double W = scenario_.width(), H = scenario_.height();
-  r.eps11 = (mean_boundary_displacement(BiaxialScenario::right, 0) -
-             mean_boundary_displacement(BiaxialScenario::left, 0)) /
-            W;
+  if (scenario_.parameters().rigid_side_walls) {
+    // The walls' positions, as the DEM's: the left one is fixed, the right one is the value of
+    // the DoF its held supports are tied to (a released part of a face is off its wall).
+    const auto wall = scenario_.wall_dof(BiaxialScenario::right, problem_.released_supports());
+    r.eps11 = problem_.solution()(wall) / W;
+  } else {
+    r.eps11 = (mean_boundary_displacement(BiaxialScenario::right, 0) -
+               mean_boundary_displacement(BiaxialScenario::left, 0)) /
+              W;
+  }
   r.eps22 = (mean_boundary_displacement(BiaxialScenario::top, 1) -
              mean_boundary_displacement(BiaxialScenario::bottom, 1)) /
             H;
@@ -90,6 +97,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
   r.T11 = -pressure_;
   r.viscous_rms = problem_.viscous_stress().rms;
   r.coupling_rms = problem_.regularization_rms();
+  r.wall_released = problem_.released_supports().size();
   if (rev_model_) {
     const fe2::RevStatistics& t = rev_model_->total_statistics();
     using dealii::Utilities::MPI::max;
@@ -117,7 +125,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
       << r.rev_quasi_static << ',' << r.rev_dem_steps << ',' << std::setprecision(6)
       << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing << ',' << r.rev_moved
-      << '\n';
+      << ',' << r.wall_released << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

@@ -19,6 +19,7 @@ struct Fe2Row {
               rev_quasi_static = 0, rev_flowing = 0;
   /// REV evaluations made on another rank than the point's own (Balance ranks)
   std::size_t rev_moved = 0;
+  std::size_t wall_released = 0; ///< u1 DoFs of the side faces off their unilateral walls
   long long rev_dem_steps = 0;
   double rev_seconds = 0, rev_imbalance = 0; ///< max over ranks; max / mean over ranks
 };

@@ -52,6 +52,11 @@ void BiaxialSpecimen::declare_parameters(ParameterHandler& prm) {
                     "membrane: the lateral faces deform freely under the pressure; rigid: as the "
                     "DEM's side plates, u1 = 0 on the left face and one uniform u1 on the right "
                     "face, loaded by p times the height (needs Platens = smooth).");
+  prm.declare_entry("Side wall contact", "bonded", Patterns::Selection("bonded|unilateral"),
+                    "With rigid side walls: bonded, every u1 DoF of a lateral face stays on its "
+                    "wall; unilateral, as the DEM's plates, which push the grains but do not "
+                    "pull them: a DoF whose wall would pull it is released (free and unloaded) "
+                    "and held again where it would pass through the wall (docs/macro.md).");
   prm.leave_subsection();
 }
 
@@ -71,6 +76,7 @@ void BiaxialSpecimen::parse_parameters(ParameterHandler& prm) {
   confining_pressure = prm.get_double("Confining pressure");
   platen_displacement = prm.get_double("Platen displacement");
   rigid_side_walls = prm.get("Side walls") == "rigid";
+  unilateral_side_walls = prm.get("Side wall contact") == "unilateral";
   prm.leave_subsection();
   if (rigid_side_walls && rough_platens)
     throw std::invalid_argument("Boundary conditions/Side walls = rigid needs Boundary "
@@ -188,7 +194,8 @@ std::vector<types::global_dof_index> u1_dofs_on(const DoFHandler<2>& dof_handler
 } // namespace
 
 void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler, double t,
-                                                AffineConstraints<double>& constraints) const {
+                                                AffineConstraints<double>& constraints,
+                                                const ReleasedSupports& released) const {
   const FiniteElement<2>& fe = dof_handler.get_fe();
   const FEValuesExtractors::Scalar u1(0), u2(1), phi(2);
   const Functions::ZeroFunction<2> zero(3);
@@ -209,14 +216,20 @@ void BiaxialScenario::add_dirichlet_constraints(const DoFHandler<2>& dof_handler
   if (p_.rigid_side_walls) {
     if (p_.rough_platens)
       throw std::invalid_argument("rigid side walls need smooth platens");
-    // Left wall fixed (this also removes the rigid translation), right wall: one unknown.
-    VectorTools::interpolate_boundary_values(dof_handler, left, zero, constraints,
-                                             fe.component_mask(u1));
-    for (const auto dof : u1_dofs_on(dof_handler, right))
-      if (dof != right_wall_dof_ && constraints.can_store_line(dof) &&
-          !constraints.is_constrained(dof)) {
+    // Left wall fixed (this also removes the rigid translation), right wall: one unknown, the
+    // value of its first held DoF. Released unilateral supports stay free.
+    const auto master = wall_dof(right, released);
+    const auto hold = [&](types::global_dof_index dof) {
+      return !released.count(dof) && constraints.can_store_line(dof) &&
+             !constraints.is_constrained(dof);
+    };
+    for (const auto dof : u1_dofs_on(dof_handler, left))
+      if (hold(dof))
         constraints.add_line(dof);
-        constraints.add_entry(dof, right_wall_dof_, 1.0);
+    for (const auto dof : u1_dofs_on(dof_handler, right))
+      if (dof != master && hold(dof)) {
+        constraints.add_line(dof);
+        constraints.add_entry(dof, master, 1.0);
       }
   } else if (!p_.rough_platens) {
     // Smooth platens leave a rigid horizontal translation: pin u1 at the bottom-left corner.
@@ -237,19 +250,59 @@ void BiaxialScenario::add_relevant_dofs(const DoFHandler<2>& dof_handler,
                                         IndexSet& relevant) const {
   if (!p_.rigid_side_walls)
     return;
-  // The smallest u1 DoF index on the right face, the same on every rank.
-  types::global_dof_index master = numbers::invalid_dof_index;
-  for (const auto dof : u1_dofs_on(dof_handler, right))
-    master = std::min(master, dof);
-  // (as a double: exact for any index below 2^53, and instantiated for every index type)
-  const double m = Utilities::MPI::min(
-      master == numbers::invalid_dof_index ? 1e300 : static_cast<double>(master),
-      dof_handler.get_communicator());
-  if (!(m < 1e300))
+  // The u1 DoFs of both lateral faces, sorted, the same list on every rank.
+  const auto gather = [&](types::boundary_id id) {
+    std::vector<types::global_dof_index> local = u1_dofs_on(dof_handler, id), all;
+    for (const auto& part : Utilities::MPI::all_gather(dof_handler.get_communicator(), local))
+      all.insert(all.end(), part.begin(), part.end());
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    return all;
+  };
+  left_wall_dofs_ = gather(left);
+  right_wall_dofs_ = gather(right);
+  if (right_wall_dofs_.empty())
     throw std::runtime_error("rigid side walls: the right face has no DoFs");
-  right_wall_dof_ = static_cast<types::global_dof_index>(m);
-  relevant.add_index(right_wall_dof_);
+  // The right wall's position is the value of its first held DoF: bonded, always the smallest;
+  // unilateral, any of them.
+  if (p_.unilateral_side_walls)
+    for (const auto dof : right_wall_dofs_)
+      relevant.add_index(dof);
+  else
+    relevant.add_index(right_wall_dofs_.front());
   relevant.compress();
+}
+
+std::vector<UnilateralSupport>
+BiaxialScenario::unilateral_supports(const DoFHandler<2>& /*dof_handler*/) const {
+  std::vector<UnilateralSupport> supports;
+  if (!(p_.rigid_side_walls && p_.unilateral_side_walls))
+    return supports;
+  for (const auto dof : left_wall_dofs_)
+    supports.push_back({dof, left, +1.0});
+  for (const auto dof : right_wall_dofs_)
+    supports.push_back({dof, right, -1.0});
+  return supports;
+}
+
+types::global_dof_index BiaxialScenario::wall_dof(unsigned int wall,
+                                                  const ReleasedSupports& released) const {
+  if (wall != right || !p_.rigid_side_walls)
+    return numbers::invalid_dof_index;
+  for (const auto dof : right_wall_dofs_)
+    if (!released.count(dof))
+      return dof;
+  throw std::runtime_error("rigid side walls: the right wall has lost contact with the "
+                           "specimen (every u1 DoF of the face released)");
+}
+
+std::vector<std::pair<types::global_dof_index, double>>
+BiaxialScenario::nodal_loads(double /*t*/, const ReleasedSupports& released) const {
+  // Unilateral walls: the right wall's force -p H acts on the DoF its held supports are tied
+  // to; the faces carry no traction (loaded_boundaries()), a released part of them is free.
+  if (!(p_.rigid_side_walls && p_.unilateral_side_walls))
+    return {};
+  return {{wall_dof(right, released), -p_.confining_pressure * height_}};
 }
 
 void BiaxialScenario::boundary_load(types::boundary_id, const Point<2>&, const Tensor<1, 2>& n,

@@ -8,14 +8,21 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace cosmic::macro {
 
 using namespace dealii;
 
+namespace {
+/// Changes of the unilateral supports one load step may make before it fails (and is cut
+/// back): contact that has not settled by then cycles.
+constexpr unsigned int max_support_rounds = 10;
+} // namespace
+
 NewtonResult CosseratProblem::solve_step(double t) {
   current_load_ = t;
-  make_constraints(t);
+  make_constraints(t); // with the supports released in the accepted state (reject_step)
   solution_ = converged_solution_;
   solution_ghosted_ = solution_;
   make_increment_constraints();
@@ -43,6 +50,48 @@ NewtonResult CosseratProblem::solve_step(double t) {
     return true;
   };
   double predicted_norm = 0; // |the extrapolated start's change of the solution|
+  // Unilateral supports: the iteration's budgets count from the last change of the supports.
+  unsigned int k_supports = 0, support_rounds = 0;
+  // Converged at iterate k (stalled: by the stall rule). True: the step ends, converged, or
+  // failed with result.failure. False: the unilateral supports changed (update_supports), and
+  // Newton goes on from the iterate under the new constraints, its system assembled.
+  const auto step_ends = [&](unsigned int k, bool stalled) {
+    const unsigned int changes = supports_.empty() ? 0 : update_supports();
+    if (changes == 0) {
+      result.converged = true;
+      result.stalled = stalled;
+      result.iterations = k;
+      return true;
+    }
+    result.support_changes += changes;
+    if (++support_rounds > max_support_rounds) {
+      result.failure = "the unilateral wall supports did not settle in " +
+                       std::to_string(max_support_rounds) + " updates (the last changed " +
+                       std::to_string(changes) + ")";
+      return true;
+    }
+    if (verbose_)
+      pcout_ << "    wall contact: " << changes << " support(s) released or held again\n";
+    try {
+      make_constraints(t);
+    } catch (const std::runtime_error& e) { // e.g. a wall with no support left
+      result.failure = e.what();
+      return true;
+    }
+    make_sparsity_pattern();
+    constraints_.distribute(solution_); // a support held again goes back onto its wall
+    solution_ghosted_ = solution_;
+    if (!evaluate_and_assemble(k + 1, zero_constraints_))
+      return true;
+    k_supports = k + 1;
+    best_residual = std::numeric_limits<double>::infinity();
+    returned_to_best = false;
+    last_correction = 0;
+    change = solution_;
+    change -= converged_solution_;
+    step_change = change.l2_norm();
+    return false;
+  };
   for (unsigned int k = 0;; ++k) {
     // Iteration 0 linearises about the converged state and carries the increment of the
     // boundary values in its constraints; r0 then measures the whole load increment.
@@ -83,13 +132,13 @@ NewtonResult CosseratProblem::solve_step(double t) {
       const bool residual_ok = r <= newton_.residual_tolerance * r0;
       const bool increment_ok = last_correction <= newton_.increment_tolerance * step_change;
       // Stalled: two iterations have not halved |R| (a cycle, or a crawl at a jump).
-      const bool stalled = k >= 3 && r > 0.5 * result.residuals[k - 2];
+      const bool stalled = k >= k_supports + 3 && r > 0.5 * result.residuals[k - 2];
       if (tiny || linear || (residual_ok && increment_ok) ||
           (stalled && r <= newton_.stall_residual)) {
-        result.converged = true;
-        result.stalled = !(tiny || linear || (residual_ok && increment_ok));
-        result.iterations = k;
-        return result;
+        if (step_ends(k, !(tiny || linear || (residual_ok && increment_ok))))
+          return result;
+        assembled = true;
+        continue;
       }
       if (r < best_residual) {
         best_residual = r;
@@ -97,7 +146,8 @@ NewtonResult CosseratProblem::solve_step(double t) {
       }
       // Past a jump, or out of iterations: back to the best iterate if it was acceptable.
       if (newton_.stall_to_best && !returned_to_best && best_residual <= newton_.stall_residual &&
-          (stalled || k == newton_.max_iterations || r > newton_.divergence_factor * r0)) {
+          (stalled || k - k_supports == newton_.max_iterations ||
+           r > newton_.divergence_factor * r0)) {
         returned_to_best = true;
         solution_ = best;
         solution_ghosted_ = solution_;
@@ -108,15 +158,16 @@ NewtonResult CosseratProblem::solve_step(double t) {
           pcout_ << "    back to the best iterate of the step (|R| was " << std::scientific
                  << std::setprecision(3) << best_residual << ")" << std::defaultfloat << '\n';
         if (rb <= newton_.stall_residual) {
-          result.residuals.push_back(rb);
-          result.final_residual = rb;
-          result.converged = true;
-          result.stalled = true;
-          result.iterations = k + 1;
-          return result;
+          if (step_ends(k + 1, true)) {
+            result.residuals.push_back(rb);
+            result.final_residual = rb;
+            return result;
+          }
+          assembled = true;
+          continue;
         }
         // The REVs answer otherwise there now: Newton goes on from it, if it has iterations left.
-        if (k < newton_.max_iterations) {
+        if (k - k_supports < newton_.max_iterations) {
           assembled = true;
           last_correction = 0;
           change = solution_;
@@ -125,7 +176,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
           continue;
         }
       }
-      if (newton_.progress_iterations > 0 && k == newton_.progress_iterations &&
+      if (newton_.progress_iterations > 0 && k - k_supports == newton_.progress_iterations &&
           best_residual > 0.5 * r0) {
         std::ostringstream s;
         s << "no progress: |R| above |R_0| / 2 after " << k << " iterations (best " << best_residual
@@ -139,7 +190,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
         return result;
       }
     }
-    if (k == newton_.max_iterations) {
+    if (k - k_supports == newton_.max_iterations) {
       std::ostringstream s;
       s << "Newton did not converge in " << k << " iterations (|R| = " << r << ", |R_0| = " << r0
         << ")";

@@ -69,12 +69,12 @@ void CosseratProblem::setup() {
   owned_ = dof_handler_.locally_owned_dofs();
   relevant_ = DoFTools::extract_locally_relevant_dofs(dof_handler_);
   scenario_.add_relevant_dofs(dof_handler_, relevant_);
+  supports_ = scenario_.unilateral_supports(dof_handler_);
+  released_.clear();
+  committed_released_.clear();
 
   make_constraints(0.0);
-  DynamicSparsityPattern dsp(relevant_);
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp, zero_constraints_, false);
-  SparsityTools::distribute_sparsity_pattern(dsp, owned_, comm_, relevant_);
-  tangent_.reinit(owned_, owned_, dsp, comm_);
+  make_sparsity_pattern();
 
   residual_.reinit(owned_, comm_);
   unconstrained_residual_.reinit(owned_, comm_);
@@ -112,11 +112,18 @@ void CosseratProblem::setup() {
          << "), " << Utilities::MPI::n_mpi_processes(comm_) << " MPI rank(s)\n";
 }
 
+void CosseratProblem::make_sparsity_pattern() {
+  DynamicSparsityPattern dsp(relevant_);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, zero_constraints_, false);
+  SparsityTools::distribute_sparsity_pattern(dsp, owned_, comm_, relevant_);
+  tangent_.reinit(owned_, owned_, dsp, comm_);
+}
+
 void CosseratProblem::make_constraints(double t) {
   constraints_.clear();
   constraints_.reinit(relevant_);
   DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
-  scenario_.add_dirichlet_constraints(dof_handler_, t, constraints_);
+  scenario_.add_dirichlet_constraints(dof_handler_, t, constraints_, released_);
   constraints_.close();
 
   // Newton corrections keep the boundary values: the same constraints, homogeneous.
@@ -331,6 +338,14 @@ void CosseratProblem::assemble_system(bool with_matrix,
     else
       constraints.distribute_local_to_global(cell_residual, dof_indices, residual_);
   }
+  // Point forces (a unilateral wall's load on the DoF its held supports are tied to), on the
+  // rank that owns the DoF; the DoF is never constrained.
+  for (const auto& [dof, force] : scenario_.nodal_loads(t_load, released_))
+    if (owned_.is_element(dof)) {
+      const std::vector<PETScWrappers::MPI::Vector::size_type> index{dof};
+      unconstrained_residual_.add(index, std::vector<double>{-force});
+      residual_.add(index, std::vector<double>{force});
+    }
   if (with_matrix)
     tangent_.compress(VectorOperation::add);
   residual_.compress(VectorOperation::add);
@@ -383,6 +398,7 @@ unsigned int CosseratProblem::solve_linear_system(const AffineConstraints<double
 
 void CosseratProblem::accept_step() {
   model_.commit();
+  committed_released_ = released_;
   previous_increment_ = solution_;
   previous_increment_ -= converged_solution_;
   previous_load_increment_ = current_load_ - converged_load_;
@@ -410,6 +426,11 @@ double CosseratProblem::regularization_rms() const {
 
 void CosseratProblem::reject_step() {
   model_.revert();
+  if (released_ != committed_released_) {
+    released_ = committed_released_;
+    make_constraints(current_load_);
+    make_sparsity_pattern();
+  }
   solution_ = converged_solution_;
   solution_ghosted_ = solution_;
 }

@@ -2,8 +2,10 @@
 #include "cosmic/macro/cosserat_problem.h"
 
 #include <cmath>
+#include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <map>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -99,6 +101,46 @@ void CosseratProblem::set_step_increment(const std::vector<std::array<double, 4>
                                          double load_increment) {
   assign_records(records, previous_increment_);
   previous_load_increment_ = load_increment;
+}
+
+std::vector<std::array<double, 4>> CosseratProblem::owned_released_records() const {
+  std::vector<std::array<double, 4>> records;
+  if (committed_released_.empty())
+    return records;
+  for (const auto& d : owned_supports(mapping_, dof_handler_, owned_))
+    if (committed_released_.count(d.index))
+      records.push_back({d.x[0], d.x[1], double(d.component), 1.0});
+  return records;
+}
+
+void CosseratProblem::set_released_records(const std::vector<std::array<double, 4>>& records) {
+  std::set<Key> keys;
+  for (const auto& r : records)
+    keys.insert(key(r[0], r[1], static_cast<int>(r[2])));
+  std::set<types::global_dof_index> supports;
+  for (const auto& s : supports_)
+    supports.insert(s.dof);
+  std::vector<types::global_dof_index> local;
+  std::size_t matched = 0;
+  for (const auto& d : owned_supports(mapping_, dof_handler_, owned_))
+    if (keys.count(key(d.x[0], d.x[1], d.component))) {
+      if (!supports.count(d.index)) {
+        std::ostringstream s;
+        s << "a released support at (" << d.x[0] << ", " << d.x[1] << ") m, component "
+          << d.component << ", is not a unilateral support of this problem";
+        throw std::runtime_error(s.str());
+      }
+      local.push_back(d.index);
+      ++matched;
+    }
+  if (Utilities::MPI::sum(matched, comm_) != records.size()) // every rank has every record
+    throw std::runtime_error("released supports of the checkpoint are not DoFs of this mesh");
+  released_.clear();
+  for (const auto& part : Utilities::MPI::all_gather(comm_, local))
+    released_.insert(part.begin(), part.end());
+  committed_released_ = released_;
+  make_constraints(converged_load_);
+  make_sparsity_pattern();
 }
 
 } // namespace cosmic::macro

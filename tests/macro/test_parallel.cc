@@ -4,6 +4,7 @@
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/linear_cosserat.h"
+#include "two_layers.h"
 
 #include <array>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <gtest/gtest.h>
 #include <map>
+#include <memory>
 
 using namespace cosmic::macro;
 
@@ -21,26 +23,34 @@ using Key = std::array<long long, 3>; // (x, y) rounded to 1e-9, component
 struct Solution {
   std::map<Key, double> values; ///< gathered on rank 0 of the communicator
   double T22 = 0;
+  std::size_t released = 0; ///< unilateral wall supports off their walls
 };
 
-Solution solve(MPI_Comm comm, const std::string& solver_type) {
+/// walls: smooth platens, unilateral rigid side walls and the two-layer law, whose upper
+/// layer leaves the walls; otherwise rough platens and a linear law.
+Solution solve(MPI_Comm comm, const std::string& solver_type, bool walls = false) {
   BiaxialSpecimen bp;
   bp.cells_x = 4;
   bp.cells_y = 8;
   bp.global_refinements = 1;
-  bp.rough_platens = true;
+  bp.rough_platens = !walls;
+  bp.rigid_side_walls = bp.unilateral_side_walls = walls;
   bp.fixed_platen_rotation = false;
-  bp.confining_pressure = 0.05;
+  bp.confining_pressure = walls ? 1e-3 : 0.05;
   bp.platen_displacement = -0.02;
   const CosseratElasticConstants law{2.0, 1.0, 0.3, 0.01};
   BiaxialScenario scenario(bp);
-  LinearCosserat model(law);
+  std::unique_ptr<ConstitutiveModel> model;
+  if (walls)
+    model = std::make_unique<cosmic::macro::test_models::TwoLayers>();
+  else
+    model = std::make_unique<LinearCosserat>(law);
   LinearSolverParameters solver;
   solver.type = solver_type;
   solver.relative_tolerance = 1e-13;
   NewtonParameters newton;
   newton.linear_tolerance = 1e-9;
-  CosseratProblem problem(comm, scenario, model, {2, 1}, newton, solver, bp.global_refinements,
+  CosseratProblem problem(comm, scenario, *model, {2, 1}, newton, solver, bp.global_refinements,
                           false);
   problem.setup();
   for (const double t : {0.0, 0.5, 1.0}) {
@@ -50,6 +60,7 @@ Solution solve(MPI_Comm comm, const std::string& solver_type) {
   }
   Solution run;
   run.T22 = problem.boundary_reaction(BiaxialScenario::top, 1) / scenario.width();
+  run.released = problem.released_supports().size();
 
   std::map<dealii::types::global_dof_index, dealii::Point<2>> points;
   dealii::DoFTools::map_dofs_to_support_points(problem.mapping(), problem.dof_handler(), points);
@@ -118,4 +129,18 @@ TEST(MacroParallel, IterativeSolverMatchesDirect) {
     EXPECT_LT(max_relative_difference(direct, cg), 1e-8);
     EXPECT_LT(max_relative_difference(direct, gmres), 1e-8);
   }
+}
+
+TEST(MacroParallel, UnilateralWallsOnTwoRanksEqualOneRank) {
+  // The two-layer specimen between unilateral walls: the same supports leave the walls, and
+  // the same solution, on 2 ranks as on 1.
+  const Solution distributed = solve(MPI_COMM_WORLD, "direct", true);
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0) {
+    const Solution serial = solve(MPI_COMM_SELF, "direct", true);
+    EXPECT_GT(serial.released, 0u);
+    EXPECT_EQ(serial.released, distributed.released);
+    EXPECT_LT(max_relative_difference(serial, distributed), 1e-10);
+    EXPECT_NEAR(serial.T22, distributed.T22, 1e-10 * std::abs(serial.T22));
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
 }

@@ -17,7 +17,10 @@
  * - side walls `membrane` (default): the lateral faces deform freely under the pressure;
  *   `rigid`, as the plates of the DEM box: u1 = 0 on the left face, and u1 on the right face
  *   is one unknown (every u1 DoF of the face tied to one of them), loaded by the pressure
- *   times the height. Needs smooth platens.
+ *   times the height. Needs smooth platens. Their contact is `bonded` (every u1 DoF of the
+ *   faces stays on its wall) or `unilateral`, as the DEM's plates, which push the grains but do
+ *   not pull them: each u1 DoF of the faces is a UnilateralSupport, and the right wall's force
+ *   p H acts on the DoF its held supports are tied to (nodal_loads), not on the faces.
  */
 #include "cosmic/macro/scenario.h"
 
@@ -38,6 +41,7 @@ struct BiaxialSpecimen {
   bool rough_platens = true;
   bool fixed_platen_rotation = false;
   bool rigid_side_walls = false;
+  bool unilateral_side_walls = false; ///< with rigid side walls: push, do not pull
   double confining_pressure = 0.0;    ///< p [Pa]
   double platen_displacement = -0.01; ///< final top displacement [m]
 
@@ -54,10 +58,22 @@ public:
 
   void create_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
-                                 dealii::AffineConstraints<double>& constraints) const override;
+                                 dealii::AffineConstraints<double>& constraints,
+                                 const ReleasedSupports& released) const override;
   void add_relevant_dofs(const dealii::DoFHandler<2>& dof_handler,
                          dealii::IndexSet& relevant) const override;
-  std::set<dealii::types::boundary_id> loaded_boundaries() const override { return {left, right}; }
+  std::vector<UnilateralSupport>
+  unilateral_supports(const dealii::DoFHandler<2>& dof_handler) const override;
+  /// The right wall: its first held u1 DoF (throws if none is held); the left wall is fixed.
+  dealii::types::global_dof_index wall_dof(unsigned int wall,
+                                           const ReleasedSupports& released) const override;
+  std::vector<std::pair<dealii::types::global_dof_index, double>>
+  nodal_loads(double t, const ReleasedSupports& released) const override;
+  std::set<dealii::types::boundary_id> loaded_boundaries() const override {
+    if (p_.rigid_side_walls && p_.unilateral_side_walls)
+      return {};
+    return {left, right};
+  }
   void boundary_load(dealii::types::boundary_id id, const dealii::Point<2>& x,
                      const dealii::Tensor<1, 2>& normal, double t, dealii::Tensor<1, 2>& traction,
                      double& couple_traction) const override;
@@ -76,8 +92,9 @@ private:
   BiaxialSpecimen p_;
   mutable double width_ = 0, height_ = 0;
   mutable dealii::Point<2> lower_left_;
-  /// Rigid side walls: the u1 DoF of the right face that the others are tied to.
-  mutable dealii::types::global_dof_index right_wall_dof_ = dealii::numbers::invalid_dof_index;
+  /// Rigid side walls: the u1 DoFs of the left and right faces, sorted, on every rank (from
+  /// add_relevant_dofs).
+  mutable std::vector<dealii::types::global_dof_index> left_wall_dofs_, right_wall_dofs_;
 };
 
 } // namespace cosmic::macro

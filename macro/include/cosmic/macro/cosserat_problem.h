@@ -42,8 +42,10 @@ struct NewtonResult {
   double final_residual = 0;
   unsigned int line_search_cuts = 0;    ///< halvings of corrections, summed over the step
   unsigned int limited_corrections = 0; ///< scaled down by NewtonParameters::max_correction_ratio
-  bool extrapolated = false;     ///< started from the extrapolated predictor (NewtonParameters)
-  bool stalled = false;          ///< accepted by the stall rule (NewtonParameters::stall_residual)
+  bool extrapolated = false; ///< started from the extrapolated predictor (NewtonParameters)
+  bool stalled = false;      ///< accepted by the stall rule (NewtonParameters::stall_residual)
+  /// Unilateral supports released or held again in the step (Scenario::unilateral_supports).
+  unsigned int support_changes = 0;
   std::vector<double> residuals; ///< |R_k| of every iteration k (the rate is visible)
   std::string failure;           ///< why it did not converge (empty if converged)
 };
@@ -102,6 +104,20 @@ public:
   /// Restores both (after set_nodal_values(), which clears them).
   void set_step_increment(const std::vector<std::array<double, 4>>& records, double load_increment);
 
+  /// The scenario's unilateral supports (Scenario::unilateral_supports).
+  const std::vector<UnilateralSupport>& unilateral_supports() const { return supports_; }
+  /// The force each support exerts on the body at the last assembly, for the locally owned
+  /// DoFs: f_int - f_ext, plus the nodal loads (Scenario::nodal_loads) [N/m].
+  double support_force(dealii::types::global_dof_index dof) const;
+  /// The unilateral supports off their wall in the last accepted step, the same set on every
+  /// rank.
+  const ReleasedSupports& released_supports() const { return committed_released_; }
+  /// The same as {x, y, component, 1} records of the locally owned DoFs, for checkpoints.
+  std::vector<std::array<double, 4>> owned_released_records() const;
+  /// Makes the DoFs of `records` (written on any number of ranks) the released supports of the
+  /// accepted state; every other support is held. Collective.
+  void set_released_records(const std::vector<std::array<double, 4>>& records);
+
   /// The viscous regularization's stress T_v (NewtonParameters::viscosity) at the last
   /// assembly: its volume average (fixed by the boundary's motion: -eta e2 x e2 for the platens'
   /// compression) and its root mean square sqrt(<|T_v|^2>), which grows where the deformation
@@ -144,6 +160,11 @@ public:
 
 private:
   void make_constraints(double t);
+  void make_sparsity_pattern();
+  /// After a converged Newton iterate: releases the held unilateral supports whose wall pulls
+  /// on the body and holds the released ones the body passes through (unilateral_supports.cc).
+  /// Returns the number of changes, the same on every rank. Collective.
+  unsigned int update_supports();
   void make_increment_constraints();
   /// gamma and kappa of solution_ghosted_ at every locally owned quadrature point.
   void interpolate_kinematics(std::vector<dealii::Tensor<2, 2>>& strain,
@@ -179,6 +200,9 @@ private:
   dealii::DoFHandler<2> dof_handler_;
 
   dealii::IndexSet owned_, relevant_;
+  std::vector<UnilateralSupport> supports_;
+  ReleasedSupports released_;                          ///< in the step being solved
+  ReleasedSupports committed_released_;                ///< in the last accepted step
   dealii::AffineConstraints<double> constraints_;      ///< with the boundary values of t
   dealii::AffineConstraints<double> zero_constraints_; ///< same DoFs, homogeneous
   /// Same DoFs, inhomogeneity = boundary value of t minus the converged solution: the

@@ -23,7 +23,8 @@ public:
 
   void create_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
-                                 dealii::AffineConstraints<double>& constraints) const override;
+                                 dealii::AffineConstraints<double>& constraints,
+                                 const ReleasedSupports& released) const override;
   bool has_body_load() const override { return true; }
   void body_load(const Point<2>& x, double t, Tensor<1, 2>& b, double& c) const override {
     field_->body_load(law_, x, b, c);

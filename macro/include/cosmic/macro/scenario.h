@@ -16,8 +16,24 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <set>
+#include <utility>
+#include <vector>
 
 namespace cosmic::macro {
+
+/// A boundary DoF that a rigid wall holds only while the wall pushes on the body: a unilateral
+/// support, as the DEM's side plates, which push the grains but do not pull them. Held, the
+/// DoF is constrained to the wall; released, it is free and unloaded. CosseratProblem keeps
+/// which supports are released and updates them at the end of each step's Newton iteration
+/// (docs/macro.md, "Unilateral side walls").
+struct UnilateralSupport {
+  dealii::types::global_dof_index dof;
+  unsigned int wall; ///< the scenario's number of the wall (Scenario::wall_dof)
+  /// +1: the wall pushes the body along +x_c (c the DoF's component), -1: along -x_c.
+  double direction;
+};
+/// The unilateral supports that are off their wall, by DoF index (the same set on every rank).
+using ReleasedSupports = std::set<dealii::types::global_dof_index>;
 
 class Scenario {
 public:
@@ -29,9 +45,30 @@ public:
   virtual void create_mesh(dealii::Triangulation<2>& tria) const = 0;
 
   /// Adds the Dirichlet constraints at load factor @p t (inhomogeneous) to @p constraints,
-  /// which is initialised on the locally relevant DoFs.
+  /// which is initialised on the locally relevant DoFs. The unilateral supports in
+  /// @p released are left free.
   virtual void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
-                                         dealii::AffineConstraints<double>& constraints) const = 0;
+                                         dealii::AffineConstraints<double>& constraints,
+                                         const ReleasedSupports& released) const = 0;
+
+  /// The unilateral supports, the same list on every rank (after add_relevant_dofs); none by
+  /// default. Collective.
+  virtual std::vector<UnilateralSupport>
+  unilateral_supports(const dealii::DoFHandler<2>& /*dof_handler*/) const {
+    return {};
+  }
+  /// The DoF whose value is the position of wall @p wall while @p released are off it (a
+  /// locally relevant DoF on every rank), or invalid_dof_index for a wall fixed at 0.
+  virtual dealii::types::global_dof_index wall_dof(unsigned int /*wall*/,
+                                                   const ReleasedSupports& /*released*/) const {
+    return dealii::numbers::invalid_dof_index;
+  }
+  /// Point forces on DoFs at load factor @p t, as (DoF, force) pairs (e.g. the load of a rigid
+  /// wall on the DoF its supports are tied to); none by default.
+  virtual std::vector<std::pair<dealii::types::global_dof_index, double>>
+  nodal_loads(double /*t*/, const ReleasedSupports& /*released*/) const {
+    return {};
+  }
 
   /// DoFs the constraints refer to beyond the locally relevant ones of this rank (e.g. the one
   /// DoF a rigid wall's displacements are tied to); added to the ghosted set. Collective.
