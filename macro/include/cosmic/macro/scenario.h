@@ -25,7 +25,7 @@ namespace cosmic::macro {
 /// support, as the DEM's side plates, which push the grains but do not pull them. Held, the
 /// DoF is constrained to the wall; released, it is free and unloaded. CosseratProblem keeps
 /// which supports are released and updates them at the end of each step's Newton iteration
-/// (docs/macro.md, "Unilateral side walls").
+/// (docs/macro.md, "Side walls").
 struct UnilateralSupport {
   dealii::types::global_dof_index dof;
   unsigned int wall; ///< the scenario's number of the wall (Scenario::wall_dof)
