@@ -50,6 +50,14 @@ NewtonResult CosseratProblem::solve_step(double t) {
     return true;
   };
   double predicted_norm = 0; // |the extrapolated start's change of the solution|
+  // Newton goes on from a new iterate (a return to the best one, a change of the supports):
+  // no correction yet, and the step's change of the solution measured again.
+  const auto restart_from_iterate = [&]() {
+    last_correction = 0;
+    change = solution_;
+    change -= converged_solution_;
+    step_change = change.l2_norm();
+  };
   // Unilateral supports: the iteration's budgets count from the last change of the supports.
   unsigned int k_supports = 0, support_rounds = 0;
   // Converged at iterate k (stalled: by the stall rule). True: the step ends, converged, or
@@ -86,10 +94,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
     k_supports = k + 1;
     best_residual = std::numeric_limits<double>::infinity();
     returned_to_best = false;
-    last_correction = 0;
-    change = solution_;
-    change -= converged_solution_;
-    step_change = change.l2_norm();
+    restart_from_iterate();
     return false;
   };
   for (unsigned int k = 0;; ++k) {
@@ -169,10 +174,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
         // The REVs answer otherwise there now: Newton goes on from it, if it has iterations left.
         if (k - k_supports < newton_.max_iterations) {
           assembled = true;
-          last_correction = 0;
-          change = solution_;
-          change -= converged_solution_;
-          step_change = change.l2_norm();
+          restart_from_iterate();
           continue;
         }
       }

@@ -21,19 +21,23 @@ double CosseratProblem::support_force(types::global_dof_index dof) const {
 }
 
 unsigned int CosseratProblem::update_supports() {
-  const auto force = [&](types::global_dof_index dof) { return support_force(dof); };
+  // The force of each owned held support, once (support_force reads the nodal loads).
+  std::vector<double> force(supports_.size(), 0.0);
   // Tolerances: a tension below 1e-3 of the mean held force does not release a support (the
   // consistent nodal forces of a quadratic face change sign near the edge of a contact), and
   // a penetration below 1e-9 of the largest displacement of a support does not hold it again.
   double force_sum = 0, held = 0, largest = 0;
-  for (const auto& s : supports_)
-    if (owned_.is_element(s.dof)) {
-      largest = std::max(largest, std::abs(solution_ghosted_(s.dof)));
-      if (!released_.count(s.dof)) {
-        force_sum += std::abs(force(s.dof));
-        held += 1;
-      }
+  for (std::size_t i = 0; i < supports_.size(); ++i) {
+    const auto dof = supports_[i].dof;
+    if (!owned_.is_element(dof))
+      continue;
+    largest = std::max(largest, std::abs(solution_ghosted_(dof)));
+    if (!released_.count(dof)) {
+      force[i] = support_force(dof);
+      force_sum += std::abs(force[i]);
+      held += 1;
     }
+  }
   force_sum = Utilities::MPI::sum(force_sum, comm_);
   held = Utilities::MPI::sum(held, comm_);
   largest = Utilities::MPI::max(largest, comm_);
@@ -41,11 +45,12 @@ unsigned int CosseratProblem::update_supports() {
   const double gap_tolerance = 1e-9 * largest;
 
   std::vector<types::global_dof_index> flips;
-  for (const auto& s : supports_) {
+  for (std::size_t i = 0; i < supports_.size(); ++i) {
+    const UnilateralSupport& s = supports_[i];
     if (!owned_.is_element(s.dof))
       continue;
     if (!released_.count(s.dof)) {
-      if (s.direction * force(s.dof) < -force_tolerance) // the wall would pull
+      if (s.direction * force[i] < -force_tolerance) // the wall would pull
         flips.push_back(s.dof);
     } else {
       const auto wall = scenario_.wall_dof(s.wall, released_);

@@ -4,6 +4,7 @@ add_executable(test_coupling
   test_equilibrium.cc
   test_member_counts.cc
   test_rev_material_point.cc
+  test_rev_material_point_newton.cc
   test_rev_boundary_constraints.cc
   test_rev_flow.cc
 )
