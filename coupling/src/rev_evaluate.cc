@@ -14,6 +14,22 @@ namespace cosmic::coupling {
 
 using detail::stability_round_off;
 
+template <typename Solve>
+void RevMaterialPoint::forward_differences(const CosseratKinematics& k, const Solve& solve) {
+  const Eigen::Matrix<double, 6, 1> base = components(response_.average);
+  for (int c = 0; c < 6; ++c) {
+    CosseratKinematics perturbed = k;
+    const double h = c < 4 ? params_.strain_step : params_.strain_step / mean_diameter_;
+    if (c < 4)
+      perturbed.strain(c / 2, c % 2) += h;
+    else
+      perturbed.curvature(c - 4) += h;
+    micro::Sample s = trial_;
+    solve(perturbed, s);
+    response_.tangent.col(c) = (components(average(s)) - base) / h;
+  }
+}
+
 const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& k, bool tangent) {
   // A blow-up leaves no trial state behind: commit() then refuses, the committed state is intact.
   has_trial_ = false;
@@ -150,6 +166,19 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   const bool flow = params_.boundary != RevBoundary::affine &&
                     params_.relaxation == RevRelaxation::descent && params_.flow_iterations > 0;
   const bool flows_on = flow && committed_flowing_;
+  // steady_flow: an REV that flows (committed, or at an earlier trial of the increment) answers
+  // by the flow alone, a continuous function of k.
+  const bool steady = flow && params_.steady_flow && (committed_flowing_ || flow_latched_);
+  // The flow: `budget` descent evaluations from the predictor of kk.
+  int flow_budget = 0;
+  const auto flow_from_predictor = [&](const CosseratKinematics& kk, int budget) {
+    Eigen::VectorXd q = contacts_.configuration(committed_);
+    predict(q, committed_kinematics_, kk);
+    if (budget > 0)
+      response_.newton_iterations +=
+          solver->descend(q, constraint_values(kk), budget, descent_tolerance, descent_reference);
+    return q;
+  };
   try {
     if (params_.solver == RevSolver::newton && committed_equilibrium_ &&
         k.strain == committed_kinematics_.strain &&
@@ -164,6 +193,8 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
       response_.path = RevSolvePath::committed;
       response_.converged = true;
       at_newton_equilibrium = true;
+    } else if (params_.solver == RevSolver::newton && steady) {
+      // The flow below, from the predictor, and nothing else.
     } else if (params_.solver == RevSolver::newton && flows_on) {
       // The committed state flows: the static chain has just found no state near it, so
       // Newton from the predictor only, then the flow below.
@@ -222,7 +253,10 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         response_.substeps = n;
       }
       response_.fallback = response_.reused_relaxed || !at_newton_equilibrium;
-      if (!at_newton_equilibrium &&
+      // steady_flow: an REV that Newton cannot take flows at once (below), without the
+      // relaxation, whose end (where its descent stops, which state it accepts) jumps from
+      // one iterate to the next.
+      if (!at_newton_equilibrium && !(flow && params_.steady_flow) &&
           (params_.boundary != RevBoundary::affine || params_.relaxed_fallback)) {
         // Pseudo-transient continuation from the predictor: it follows the REV to a stable
         // state as the damped dynamics would, without the move limit, at a fraction of their
@@ -256,18 +290,15 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
         committed_tangent_ = condensed_tangent(*solver, committed_);
       }
       const Eigen::VectorXd b = constraint_values(k);
-      Eigen::VectorXd q = contacts_.configuration(committed_);
-      predict(q, committed_kinematics_, k);
-      int budget = params_.flow_iterations;
+      flow_budget = params_.flow_iterations;
       if (params_.flow_strain > 0)
-        budget = static_cast<int>(
-            std::lround(budget * std::min(1.0, strain_increment(k) / params_.flow_strain)));
-      if (budget > 0)
-        response_.newton_iterations +=
-            solver->descend(q, b, budget, descent_tolerance, descent_reference);
+        flow_budget = static_cast<int>(
+            std::lround(flow_budget * std::min(1.0, strain_increment(k) / params_.flow_strain)));
+      const int budget = flow_budget;
+      Eigen::VectorXd q = flow_from_predictor(k, budget);
       // An REV that flowed before: Newton from where the flow ends, as the full chain's
       // descents are polished; a stable equilibrium there ends the flow.
-      if (flows_on && budget > 0) {
+      if (flows_on && budget > 0 && !steady) {
         Eigen::VectorXd polished = q;
         micro::StaticSolverReport rep;
         at_newton_equilibrium = newton(polished, k, *solver, rep);
@@ -323,6 +354,11 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     warm_q_ = contacts_.configuration(trial_);
     warm_kinematics_ = k;
   }
+  // steady_flow: a trial that is not a Newton equilibrium (a flow, or a descent's state accepted
+  // as quasi-static, whose end depends on where the descent stops) latches the flow.
+  if (params_.steady_flow &&
+      (response_.flowing || (response_.quasi_static && response_.path != RevSolvePath::committed)))
+    flow_latched_ = true;
   trial_kinematics_ = k;
   has_trial_ = true;
   trial_equilibrium_ = at_newton_equilibrium;
@@ -336,25 +372,41 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
     trial_tangent_ = response_.tangent;
   } else if (response_.flowing) {
     trial_tangent_ = committed_tangent_;
-    if (tangent)
+    if (tangent && params_.steady_flow) {
+      // The flow is a continuous function of k: its own tangent, by forward differences of
+      // flows of the same budget (the softening of a flowing REV, which the last
+      // equilibrium's tangent does not have).
+      forward_differences(k, [&](const CosseratKinematics& perturbed, micro::Sample& s) {
+        apply(s, flow_from_predictor(perturbed, flow_budget));
+      });
+    } else if (tangent) {
       response_.tangent = committed_tangent_;
+    }
   } else if (tangent && params_.boundary == RevBoundary::affine) {
-    const Eigen::Matrix<double, 6, 1> base = components(response_.average);
-    for (int c = 0; c < 6; ++c) {
-      CosseratKinematics perturbed = k;
-      const double h = c < 4 ? params_.strain_step : params_.strain_step / mean_diameter_;
-      if (c < 4)
-        perturbed.strain(c / 2, c % 2) += h;
-      else
-        perturbed.curvature(c - 4) += h;
-      micro::Sample s = trial_;
+    forward_differences(k, [&](const CosseratKinematics& perturbed, micro::Sample& s) {
       double unbalanced;
       bool converged;
       response_.steps += drive(s, k, perturbed, unbalanced, converged);
-      response_.tangent.col(c) = (components(average(s)) - base) / h;
-    }
+    });
   }
   return response_;
+}
+
+void RevMaterialPoint::settle_flow() {
+  micro::StaticEquilibrium solver(contacts_, constraints_, mean_diameter_, params_.newton);
+  Eigen::VectorXd q = contacts_.configuration(trial_);
+  const micro::StaticSolverReport rep = solver.linearize(q, constraint_values(trial_kinematics_));
+  // As a relaxed state is accepted as quasi-static (evaluate): within the tolerance,
+  // factorized, and stable to round-off.
+  const bool stable = rep.min_pivot_ratio >= -stability_round_off ||
+                      solver.spectral_stability() >= -stability_round_off;
+  if (!solver.within(rep.residual_ratio, params_.quasi_static_tolerance, reference_force_) ||
+      rep.min_pivot_ratio == 0.0 || !stable)
+    return;
+  trial_flowing_ = false;
+  trial_equilibrium_ = true;
+  trial_quasi_static_ = true;
+  trial_tangent_ = condensed_tangent(solver, trial_);
 }
 
 } // namespace cosmic::coupling

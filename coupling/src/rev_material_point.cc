@@ -340,6 +340,8 @@ double RevMaterialPoint::strain_increment(const CosseratKinematics& k) const {
 void RevMaterialPoint::commit() {
   if (!has_trial_)
     throw std::logic_error("RevMaterialPoint::commit: no trial state (call evaluate first)");
+  if (trial_flowing_ && params_.steady_flow && params_.quasi_static_tolerance > 0)
+    settle_flow();
   committed_ = trial_;
   committed_kinematics_ = trial_kinematics_;
   committed_equilibrium_ = trial_equilibrium_;
@@ -349,12 +351,14 @@ void RevMaterialPoint::commit() {
   has_trial_ = false;
   relaxed_valid_ = false;
   warm_valid_ = false;
+  flow_latched_ = false;
 }
 
 void RevMaterialPoint::revert() {
   has_trial_ = false;
   relaxed_valid_ = false;
   warm_valid_ = false;
+  flow_latched_ = false;
   trial_ = committed_;
   trial_kinematics_ = committed_kinematics_;
   trial_equilibrium_ = committed_equilibrium_;

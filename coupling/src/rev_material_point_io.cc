@@ -17,7 +17,7 @@ constexpr char magic[9] = "COSMREV1";
 constexpr std::uint32_t version = 3;
 constexpr char input_magic[9] = "COSMREVI";
 constexpr char output_magic[9] = "COSMREVO";
-constexpr std::uint32_t exchange_version = 1;
+constexpr std::uint32_t exchange_version = 2; // 2: with the flow latch
 
 void put_q(std::ostream& os, const Eigen::VectorXd& q) {
   micro::binary::put(os, std::vector<double>(q.data(), q.data() + q.size()));
@@ -79,13 +79,15 @@ void RevMaterialPoint::set_search_memory(const SearchMemory& m) {
   warm_kinematics_ = m.warm_kinematics;
   relaxed_valid_ = m.relaxed_valid;
   warm_valid_ = m.warm_valid;
+  flow_latched_ = m.flow_latched;
 }
 
 namespace {
 void put_memory(std::ostream& os, const RevMaterialPoint::SearchMemory& m) {
   micro::binary::put(os, m.relaxed_kinematics);
   micro::binary::put(os, m.warm_kinematics);
-  micro::binary::put(os, std::uint8_t((m.relaxed_valid ? 1 : 0) | (m.warm_valid ? 2 : 0)));
+  micro::binary::put(os, std::uint8_t((m.relaxed_valid ? 1 : 0) | (m.warm_valid ? 2 : 0) |
+                                      (m.flow_latched ? 4 : 0)));
   put_q(os, m.relaxed_q);
   put_q(os, m.warm_q);
 }
@@ -97,6 +99,7 @@ RevMaterialPoint::SearchMemory get_memory(std::istream& is) {
   micro::binary::get(is, valid, "REV search memory");
   m.relaxed_valid = (valid & 1) != 0;
   m.warm_valid = (valid & 2) != 0;
+  m.flow_latched = (valid & 4) != 0;
   m.relaxed_q = get_q(is, "REV relaxed state");
   m.warm_q = get_q(is, "REV warm-start state");
   return m;

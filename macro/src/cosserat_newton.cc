@@ -3,7 +3,10 @@
 // corrections, and the early cutbacks (divergence, no progress).
 #include "cosmic/macro/cosserat_problem.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <deal.II/base/mpi.h>
 #include <deal.II/lac/petsc_vector.h>
 #include <iomanip>
 #include <limits>
@@ -18,6 +21,48 @@ namespace {
 /// Changes of the unilateral supports one load step may make before it fails (and is cut
 /// back): contact that has not settled by then cycles.
 constexpr unsigned int max_support_rounds = 10;
+
+/// Where a residual is largest: "largest |R_i| = v N/m (component c) at (x, y) m", the DoF's
+/// support point, over all ranks. For a step's failure message: a stall that sits in one element
+/// (a corner, say) names it.
+std::string largest_residual(const DoFHandler<2>& dh, const Mapping<2>& mapping,
+                             const PETScWrappers::MPI::Vector& r, MPI_Comm comm) {
+  double value = -1;
+  types::global_dof_index dof = 0;
+  for (const auto i : r.locally_owned_elements())
+    if (std::abs(r[i]) > value) {
+      value = std::abs(r[i]);
+      dof = i;
+    }
+  // The support point and the component of that DoF, from a locally owned cell that has it.
+  const FiniteElement<2>& fe = dh.get_fe();
+  const std::vector<Point<2>>& unit = fe.get_unit_support_points();
+  std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell());
+  std::array<double, 4> local = {value, 0, 0, -1}; // |R_i|, x, y, component
+  for (const auto& cell : dh.active_cell_iterators()) {
+    if (!cell->is_locally_owned() || local[3] >= 0)
+      continue;
+    cell->get_dof_indices(indices);
+    for (unsigned int j = 0; j < indices.size(); ++j)
+      if (indices[j] == dof) {
+        const Point<2> x = mapping.transform_unit_to_real_cell(cell, unit[j]);
+        local = {value, x[0], x[1], double(fe.system_to_component_index(j).first)};
+        break;
+      }
+  }
+  std::array<double, 4> best = local;
+  for (const auto& part : Utilities::MPI::all_gather(comm, local))
+    if (part[0] > best[0])
+      best = part;
+  std::ostringstream s;
+  s << "largest |R_i| = " << best[0] << " N/m";
+  if (best[3] >= 0) {
+    static const char* const names[] = {"u1", "u2", "phi"};
+    s << " (" << names[std::min(2, int(best[3]))] << ") at (" << best[1] << ", " << best[2]
+      << ") m";
+  }
+  return s.str();
+}
 } // namespace
 
 NewtonResult CosseratProblem::solve_step(double t) {
@@ -195,7 +240,7 @@ NewtonResult CosseratProblem::solve_step(double t) {
     if (k - k_supports == newton_.max_iterations) {
       std::ostringstream s;
       s << "Newton did not converge in " << k << " iterations (|R| = " << r << ", |R_0| = " << r0
-        << ")";
+        << "; " << largest_residual(dof_handler_, mapping_, residual_, comm_) << ")";
       result.failure = s.str();
       return result;
     }

@@ -7,8 +7,7 @@
 // the static state the relaxation finds, it is a deterministic function of the kinematics, it
 // answers with the tangent of the last accepted equilibrium, and it continues bit-identically
 // after a save and a load.
-#include "common/relaxed_packing.h"
-#include "rev_tangent_expect.h"
+#include "rev_flow_states.h"
 
 #include <cosmic/coupling/rev_material_point.h>
 #include <gtest/gtest.h>
@@ -18,66 +17,13 @@ using namespace cosmic;
 using coupling::CosseratKinematics;
 using coupling::RevMaterialPoint;
 using coupling::RevMaterialResponse;
+using test::flowing_at;
+using test::FlowingState;
 using test::mixed_increment;
-
-namespace {
-
-coupling::RevMaterialParameters periodic() {
-  coupling::RevMaterialParameters p;
-  p.boundary = coupling::RevBoundary::periodic;
-  p.relaxation = coupling::RevRelaxation::descent;
-  return p;
-}
-
-/// No static solve can succeed; flow_iterations decides between flowing and failing.
-coupling::RevMaterialParameters without_static_state(int flow_iterations) {
-  coupling::RevMaterialParameters p = periodic();
-  p.max_grain_move = 1e-14;
-  p.newton.tolerance = 1e-17;
-  p.max_substeps = 1;
-  p.max_descent_iterations = 5;
-  p.flow_iterations = flow_iterations;
-  return p;
-}
-
-CosseratKinematics scaled(const CosseratKinematics& k, double f) {
-  CosseratKinematics s = k;
-  s.strain *= f;
-  s.curvature *= f;
-  return s;
-}
-
-double stress_difference(const RevMaterialResponse& a, const RevMaterialResponse& b) {
-  return (a.average.stress - b.average.stress).norm() / b.average.stress.norm();
-}
-
-/// The committed state of a point that accepted the equilibrium at k1 and then flowed (200
-/// evaluations, every static solve failing) at k2, as save() writes it, and that flow's answer.
-struct FlowingState {
-  std::string saved;
-  RevMaterialResponse response;
-};
-FlowingState flowing_at(const CosseratKinematics& k1, const CosseratKinematics& k2) {
-  const auto& p = test::relaxed_packing();
-  const test::Rev5 r = test::central_rev5();
-  RevMaterialPoint source(p.sample, r.basis, r.radius, periodic());
-  EXPECT_TRUE(source.evaluate(k1, true).converged);
-  source.commit();
-  std::stringstream at_k1;
-  source.save(at_k1);
-  RevMaterialPoint forced(p.sample, r.basis, r.radius, without_static_state(200));
-  forced.load(at_k1);
-  FlowingState f;
-  f.response = forced.evaluate(k2, true);
-  EXPECT_TRUE(f.response.flowing);
-  forced.commit();
-  std::stringstream out;
-  forced.save(out);
-  f.saved = out.str();
-  return f;
-}
-
-} // namespace
+using test::periodic;
+using test::scaled;
+using test::stress_difference;
+using test::without_static_state;
 
 TEST(RevMaterialPointFlow, AnRevWithoutAStaticStateAnswersWithItsBoundedFlow) {
   const auto& p = test::relaxed_packing();

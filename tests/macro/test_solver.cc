@@ -230,6 +230,15 @@ TEST(MacroSolver, ProgressIterationsEndAStepThatDoesNotHalveItsResidual) {
   ASSERT_EQ(slow.residuals.size(), defaults.max_iterations + 1);
   for (std::size_t k = 1; k < slow.residuals.size(); ++k)
     ASSERT_GT(slow.residuals[k], 0.5 * slow.residuals[0]) << k; // the jump keeps |R| up
+  // The failure names where the residual is largest: an entry of the final |R|, no larger than
+  // it, and a support point of the DoF.
+  const std::string tag = "largest |R_i| = ";
+  const std::size_t at = slow.failure.find(tag);
+  ASSERT_NE(at, std::string::npos) << slow.failure;
+  const double largest = std::stod(slow.failure.substr(at + tag.size()));
+  EXPECT_GT(largest, 0);
+  EXPECT_LE(largest, slow.final_residual * (1 + 1e-6));
+  EXPECT_NE(slow.failure.find(") at ("), std::string::npos) << slow.failure;
   const NewtonResult quick = jumping_step(0.0, 1.0, 3);
   EXPECT_FALSE(quick.converged);
   EXPECT_EQ(quick.residuals.size(), 4u);

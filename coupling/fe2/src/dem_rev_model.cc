@@ -190,6 +190,16 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "this) evaluations: at its committed kinematics it answers its committed "
                     "state, and a cut-back step flows less (docs/method.md 6.4), >= 0; 0: always "
                     "Flow iterations.");
+  prm.declare_entry("Steady flow", "false", P::Bool(),
+                    "With Flow iterations: an REV that Newton cannot take flows at once (no "
+                    "relaxation), and one that has flowed or been accepted quasi-static in a "
+                    "load step (or whose committed state flows) answers every later Newton "
+                    "iteration of the step by the flow from the predictor alone, with the "
+                    "flow's own tangent by finite differences: a continuous function of the "
+                    "strains; at the end of the step a flowing state within the Quasi-static "
+                    "tolerance and stable becomes an equilibrium again (docs/method.md 6.4). "
+                    "Measured in docs/fe2.md: no gain at the band's stall, several times the "
+                    "cost before it.");
   prm.declare_entry(
       "Max strain increment", "0", P::Double(),
       "A point asked a strain increment from its committed state whose largest "
@@ -253,6 +263,7 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(r.flow_iterations >= 0, "Flow iterations", "must be >= 0");
   r.flow_strain = prm.get_double("Flow strain");
   check(r.flow_strain >= 0, "Flow strain", "must be >= 0");
+  r.steady_flow = prm.get_bool("Steady flow");
   r.quasi_static_tolerance = prm.get_double("Quasi-static tolerance");
   check(r.quasi_static_tolerance >= 0, "Quasi-static tolerance", "must be >= 0");
   const int threads = prm.get_integer("Threads");
@@ -307,16 +318,21 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
   for (std::size_t q = 0; q < n; ++q) {
     try {
-      made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
+      // The source state is probed with the whole static chain: the steady flow (which flows
+      // where Newton fails) would hold a point that the relaxation takes.
+      coupling::RevMaterialParameters probe = rev_;
+      probe.steady_flow = false;
       if (rev_.boundary != coupling::RevBoundary::affine &&
-          !made[q]->evaluate(coupling::CosseratKinematics{}).converged) {
+          !coupling::RevMaterialPoint(s, basis_[q], radius, probe)
+               .evaluate(coupling::CosseratKinematics{})
+               .converged) {
         // P or T leaves this REV without an equilibrium even in its source state (a freed
         // boundary grain with nothing to hold it): the point keeps D, and is counted.
         coupling::RevMaterialParameters held = rev_;
         held.boundary = coupling::RevBoundary::affine;
         made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, held);
       } else {
-        made[q]->revert();
+        made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
       }
     } catch (const std::exception& e) {
 #pragma omp critical(dem_rev_error)

@@ -183,6 +183,21 @@ struct RevMaterialParameters {
   /// flows less (a flow per unit of strain, as a viscous REV's). >= 0; 0: always
   /// flow_iterations.
   double flow_strain = 0;
+  /// With flow_iterations (P and T, descent): every REV that is not a Newton equilibrium is a
+  /// continuous, deterministic function of the kinematics for the rest of the increment, so
+  /// that the macro Newton does not see it jump between states from one iterate to the next
+  /// (docs/method.md 6.4):
+  /// - an REV that Newton (warm start, predictor, relaxed state, substeps) cannot take flows at
+  ///   once, without the relaxation (no quasi-static states are searched);
+  /// - once it has flowed or been accepted quasi-static in the increment (the latch of the
+  ///   search memory), or if its committed state flows, every later evaluation of the
+  ///   increment is the flow from the predictor alone: each REV changes branch at most once
+  ///   per increment;
+  /// - a flowing REV's tangent is the flow's own, by forward differences (strain_step) of
+  ///   flows of the same budget;
+  /// - at a commit, a flowing state acceptable as quasi-static (quasi_static_tolerance,
+  ///   stable) is committed as a quasi-static equilibrium with its condensed tangent.
+  bool steady_flow = false;
   /// Relaxation = descent: a descent that comes to rest on a saddle (forces within the
   /// quasi-static or Newton tolerance, smallest pivot ratio < -1e-5) is moved off it by 1e-3
   /// mean diameters along its unstable mode (micro::StaticEquilibrium::leave_saddle) and
@@ -288,10 +303,11 @@ public:
     Eigen::VectorXd relaxed_q, warm_q;
     CosseratKinematics relaxed_kinematics, warm_kinematics;
     bool relaxed_valid = false, warm_valid = false;
+    bool flow_latched = false; ///< steady_flow: the REV has flowed in this increment
   };
   SearchMemory search_memory() const {
-    return {relaxed_q_,       warm_q_,        relaxed_kinematics_,
-            warm_kinematics_, relaxed_valid_, warm_valid_};
+    return {relaxed_q_,     warm_q_,     relaxed_kinematics_, warm_kinematics_,
+            relaxed_valid_, warm_valid_, flow_latched_};
   }
   void set_search_memory(const SearchMemory& m);
   /// The response of the last evaluate().
@@ -336,6 +352,14 @@ private:
   /// rim_half: the correction of <T> for the contacts between boundary particles, -(1/2V_R)
   /// sum f_on_i (x_j - x_i).
   Eigen::Matrix2d rim_correction(const micro::Sample& s, double volume) const;
+  /// steady_flow, at a commit: a flowing trial state acceptable as quasi-static becomes a
+  /// quasi-static equilibrium with its condensed tangent.
+  void settle_flow();
+  /// The tangent of the response by forward differences (strain_step; the curvature's over
+  /// the mean diameter) about the trial state at k: solve(perturbed, s) takes s, a copy of the
+  /// trial state, to the state at the perturbed kinematics.
+  template <typename Solve>
+  void forward_differences(const CosseratKinematics& k, const Solve& solve);
   /// The condensed tangent at the converged (or linearized) state of `solver`, which is `s`.
   Eigen::Matrix<double, 6, 6> condensed_tangent(const micro::StaticEquilibrium& solver,
                                                 const micro::Sample& s) const;
@@ -369,6 +393,8 @@ private:
   Eigen::VectorXd warm_q_;
   CosseratKinematics warm_kinematics_;
   bool warm_valid_ = false;
+  /// steady_flow: the REV has flowed in this increment and flows to its end.
+  bool flow_latched_ = false;
   std::vector<int> boundary_;      ///< REV-sample ids of the boundary particles
   std::vector<char> on_boundary_;  ///< per REV grain: is a boundary particle
   std::vector<Vec2> boundary_ref_; ///< their X^p: source centre relative to the basis grain
