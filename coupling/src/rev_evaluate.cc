@@ -166,8 +166,9 @@ const RevMaterialResponse& RevMaterialPoint::evaluate(const CosseratKinematics& 
   const bool flow = params_.boundary != RevBoundary::affine &&
                     params_.relaxation == RevRelaxation::descent && params_.flow_iterations > 0;
   const bool flows_on = flow && committed_flowing_;
-  // steady_flow: an REV that flows (committed, or at an earlier trial of the increment) answers
-  // by the flow alone, a continuous function of k.
+  // steady_flow: an REV whose committed state flows, or that flowed or was accepted
+  // quasi-static at an earlier trial of the increment (the latch), answers by the flow alone, a
+  // continuous function of k.
   const bool steady = flow && params_.steady_flow && (committed_flowing_ || flow_latched_);
   // The flow: `budget` descent evaluations from the predictor of kk.
   int flow_budget = 0;
