@@ -128,6 +128,11 @@ TEST(RevMaterialPointSteadyFlow, AnRevThatFlowedInTheIncrementFlowsToItsEnd) {
   EXPECT_FALSE(remote.search_memory().flow_latched);
   EXPECT_TRUE(remote.evaluate(k2, true).converged);
   EXPECT_EQ(remote.response().average.stress, static_answer.average.stress);
+  // Latched and flowing again, then committed: the next increment starts without the latch.
+  remote.set_search_memory(latched);
+  ASSERT_TRUE(remote.evaluate(k2, true).flowing);
+  remote.commit();
+  EXPECT_FALSE(remote.search_memory().flow_latched);
 }
 
 // At a commit a flowing state that has come to rest (a long flow, within the quasi-static
