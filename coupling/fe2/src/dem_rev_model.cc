@@ -318,21 +318,26 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
   for (std::size_t q = 0; q < n; ++q) {
     try {
+      made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
       // The source state is probed with the whole static chain: the steady flow (which flows
       // where Newton fails) would hold a point that the relaxation takes.
-      coupling::RevMaterialParameters probe = rev_;
-      probe.steady_flow = false;
-      if (rev_.boundary != coupling::RevBoundary::affine &&
-          !coupling::RevMaterialPoint(s, basis_[q], radius, probe)
-               .evaluate(coupling::CosseratKinematics{})
-               .converged) {
+      bool in_equilibrium = true;
+      if (rev_.boundary != coupling::RevBoundary::affine && rev_.steady_flow) {
+        coupling::RevMaterialParameters probe = rev_;
+        probe.steady_flow = false;
+        in_equilibrium = coupling::RevMaterialPoint(s, basis_[q], radius, probe)
+                             .evaluate(coupling::CosseratKinematics{})
+                             .converged;
+      } else if (rev_.boundary != coupling::RevBoundary::affine) {
+        in_equilibrium = made[q]->evaluate(coupling::CosseratKinematics{}).converged;
+        made[q]->revert();
+      }
+      if (!in_equilibrium) {
         // P or T leaves this REV without an equilibrium even in its source state (a freed
         // boundary grain with nothing to hold it): the point keeps D, and is counted.
         coupling::RevMaterialParameters held = rev_;
         held.boundary = coupling::RevBoundary::affine;
         made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, held);
-      } else {
-        made[q] = std::make_unique<coupling::RevMaterialPoint>(s, basis_[q], radius, rev_);
       }
     } catch (const std::exception& e) {
 #pragma omp critical(dem_rev_error)
