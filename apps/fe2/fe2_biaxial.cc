@@ -57,7 +57,7 @@ struct Stopped {
 
 /// `subsection Mesh` of the FE2 app: the mesh of the consolidated box and the platens.
 struct MeshParameters {
-  unsigned int cells_x = 8, cells_y = 16, refinements = 0;
+  unsigned int cells_x = 8, cells_y = 16, refinements = 0, corner_refinements = 0;
   bool rough_platens = false, fixed_platen_rotation = false, rigid_side_walls = true;
   bool unilateral_side_walls = false;
 
@@ -67,6 +67,9 @@ struct MeshParameters {
     prm.declare_entry("Cells in x", "8", P::Integer(1, 100000), "Coarse cells across the width.");
     prm.declare_entry("Cells in y", "16", P::Integer(1, 100000), "Coarse cells along the height.");
     prm.declare_entry("Global refinements", "0", P::Integer(0, 8), "Uniform refinements.");
+    prm.declare_entry("Corner refinements", "0", P::Integer(0, 8),
+                      "Refinements of the cells at the four corners after the uniform ones: "
+                      "each halves the corner cell, with hanging nodes (docs/fe2.md).");
     prm.declare_entry("Platens", "smooth", P::Selection("rough|smooth"),
                       "smooth: u1 free on the platens, as the frictionless DEM platens; rough: "
                       "u1 = 0.");
@@ -88,6 +91,7 @@ struct MeshParameters {
     cells_x = prm.get_integer("Cells in x");
     cells_y = prm.get_integer("Cells in y");
     refinements = prm.get_integer("Global refinements");
+    corner_refinements = prm.get_integer("Corner refinements");
     rough_platens = prm.get("Platens") == "rough";
     fixed_platen_rotation = prm.get("Platen rotation") == "fixed";
     rigid_side_walls = prm.get("Side walls") == "rigid";
@@ -213,6 +217,7 @@ int run(int argc, char** argv) {
   specimen.cells_x = mesh.cells_x;
   specimen.cells_y = mesh.cells_y;
   specimen.global_refinements = mesh.refinements;
+  specimen.corner_refinements = mesh.corner_refinements;
   specimen.rough_platens = mesh.rough_platens;
   specimen.fixed_platen_rotation = mesh.fixed_platen_rotation;
   specimen.rigid_side_walls = mesh.rigid_side_walls;

@@ -35,6 +35,10 @@ void BiaxialSpecimen::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("Cells in y", "10", Patterns::Integer(1, 100000), "Coarse cells along y [-].");
   prm.declare_entry("Global refinements", "0", Patterns::Integer(0, 12),
                     "Uniform refinements of the coarse mesh [-].");
+  prm.declare_entry("Corner refinements", "0", Patterns::Integer(0, 12),
+                    "Refinements of the cells at the four corners of the specimen, after the "
+                    "uniform ones: each halves the corner cell and its neighbours follow, with "
+                    "hanging nodes [-].");
   prm.leave_subsection();
 
   prm.enter_subsection("Boundary conditions");
@@ -69,6 +73,7 @@ void BiaxialSpecimen::parse_parameters(ParameterHandler& prm) {
   cells_x = prm.get_integer("Cells in x");
   cells_y = prm.get_integer("Cells in y");
   global_refinements = prm.get_integer("Global refinements");
+  corner_refinements = prm.get_integer("Corner refinements");
   prm.leave_subsection();
   prm.enter_subsection("Boundary conditions");
   rough_platens = prm.get("Platens") == "rough";
@@ -172,6 +177,26 @@ void BiaxialScenario::create_mesh(Triangulation<2>& tria) const {
   for (unsigned int i = 0; i < 4; ++i)
     if (count[i] == 0)
       throw std::runtime_error("degenerate geometry: a side of the specimen has no faces");
+}
+
+void BiaxialScenario::refine_mesh(Triangulation<2>& tria) const {
+  if (p_.corner_refinements == 0)
+    return;
+  // The specimen's rectangle, as create_mesh found it.
+  const Point<2> lo = lower_left_, hi = lower_left_ + Point<2>(width_, height_);
+  const double tol = 1e-8 * std::max(width_, height_);
+  const auto at_corner = [&](const Point<2>& v) {
+    return (std::abs(v[0] - lo[0]) < tol || std::abs(v[0] - hi[0]) < tol) &&
+           (std::abs(v[1] - lo[1]) < tol || std::abs(v[1] - hi[1]) < tol);
+  };
+  for (unsigned int r = 0; r < p_.corner_refinements; ++r) {
+    for (const auto& cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int v : cell->vertex_indices())
+          if (at_corner(cell->vertex(v)))
+            cell->set_refine_flag();
+    tria.execute_coarsening_and_refinement();
+  }
 }
 
 namespace {

@@ -65,6 +65,7 @@ void CosseratProblem::setup() {
     tria_.copy_triangulation(coarse);
   }
   tria_.refine_global(global_refinements_);
+  scenario_.refine_mesh(tria_);
   dof_handler_.distribute_dofs(fe_);
   owned_ = dof_handler_.locally_owned_dofs();
   relevant_ = DoFTools::extract_locally_relevant_dofs(dof_handler_);

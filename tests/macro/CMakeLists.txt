@@ -6,7 +6,7 @@ set(_macro_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NU
 add_executable(test_macro_constitutive test_constitutive.cc)
 target_link_libraries(test_macro_constitutive PRIVATE cosmic::macro GTest::gtest_main)
 
-add_executable(test_macro_fe test_exact_solutions.cc test_solver.cc test_newton_controls.cc test_predictor.cc test_regularization.cc test_unilateral_walls.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
+add_executable(test_macro_fe test_exact_solutions.cc test_solver.cc test_newton_controls.cc test_predictor.cc test_regularization.cc test_unilateral_walls.cc test_corner_refinement.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
 target_link_libraries(test_macro_fe PRIVATE cosmic::macro GTest::gtest)
 
 add_executable(test_macro_parallel test_parallel.cc ${PROJECT_SOURCE_DIR}/tests/common/mpi_main.cc)
@@ -31,7 +31,7 @@ function(cosmic_macro_gtests exe)
 endfunction()
 
 cosmic_macro_gtests(test_macro_constitutive test_constitutive.cc)
-cosmic_macro_gtests(test_macro_fe test_exact_solutions.cc test_solver.cc test_newton_controls.cc test_predictor.cc test_regularization.cc test_unilateral_walls.cc)
+cosmic_macro_gtests(test_macro_fe test_exact_solutions.cc test_solver.cc test_newton_controls.cc test_predictor.cc test_regularization.cc test_unilateral_walls.cc test_corner_refinement.cc)
 
 # The scan and the executables agree: a check that fails if a case is missed (a TEST written
 # over two lines, a TEST_F) or stale.

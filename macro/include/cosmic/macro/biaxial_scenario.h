@@ -38,6 +38,7 @@ struct BiaxialSpecimen {
   double width = 1.0, height = 2.0; ///< [m]
   unsigned int cells_x = 5, cells_y = 10;
   unsigned int global_refinements = 0;
+  unsigned int corner_refinements = 0; ///< extra refinements of the cells at the four corners
   bool rough_platens = true;
   bool fixed_platen_rotation = false;
   bool rigid_side_walls = false;
@@ -57,6 +58,9 @@ public:
   explicit BiaxialScenario(const BiaxialSpecimen& p) : p_(p) {}
 
   void create_mesh(dealii::Triangulation<2>& tria) const override;
+  /// Corner refinements: the active cells with a vertex at a corner of the specimen, refined
+  /// that many times (hanging nodes; each refinement halves the corner cell).
+  void refine_mesh(dealii::Triangulation<2>& tria) const override;
   void add_dirichlet_constraints(const dealii::DoFHandler<2>& dof_handler, double t,
                                  dealii::AffineConstraints<double>& constraints,
                                  const ReleasedSupports& released) const override;

@@ -44,6 +44,10 @@ public:
   /// geometry is invalid.
   virtual void create_mesh(dealii::Triangulation<2>& tria) const = 0;
 
+  /// Refines the distributed mesh locally after its uniform refinements (and before the DoFs
+  /// are distributed); nothing by default. Collective.
+  virtual void refine_mesh(dealii::Triangulation<2>& /*tria*/) const {}
+
   /// Adds the Dirichlet constraints at load factor @p t (inhomogeneous) to @p constraints,
   /// which is initialised on the locally relevant DoFs. The unilateral supports in
   /// @p released are left free.
