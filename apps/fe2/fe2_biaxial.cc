@@ -269,6 +269,10 @@ int run(int argc, char** argv) {
                       << " at " << n_points << " quadrature points, " << steps.n_steps
                       << " load steps to eps22 = " << -dem.final_strain << "\n";
       if (rev_model) {
+        const auto near = dealii::Utilities::MPI::sum(rev_model->near_wall_points(), comm);
+        if (near > 0)
+          problem.pcout() << "  " << near << " of them are nearer a wall than the REV radius and "
+                          << "take the REV of the nearest grain whose REV lies inside the walls\n";
         const auto held = dealii::Utilities::MPI::sum(rev_model->affine_fallback_points(), comm);
         if (held > 0)
           problem.pcout() << "  " << held << " of them have no equilibrium in their source state "

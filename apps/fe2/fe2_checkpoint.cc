@@ -82,7 +82,8 @@ std::map<std::string, std::string> entries(const std::string& prm) {
 
 /// Entries that set how the problem is solved, not which problem: the Newton, load-stepping
 /// and linear-solver controls, the output entries, and the REV solver's controls (all of
-/// `Material model/Dem rev` but the REV's size, boundary constraint and stress definition).
+/// `Material model/Dem rev` but the REV's size, basis grains, boundary constraint and stress
+/// definition).
 bool is_solver_control(const std::string& name) {
   for (const char* prefix : {"Newton/", "Load stepping/", "Linear solver/", "Output/"})
     if (name.rfind(prefix, 0) == 0)
@@ -91,7 +92,8 @@ bool is_solver_control(const std::string& name) {
   if (name.rfind(rev, 0) != 0)
     return false;
   const std::string entry = name.substr(rev.size());
-  return entry != "REV size" && entry != "Boundary constraint" && entry != "Stress definition";
+  return entry != "REV size" && entry != "Basis grains" && entry != "Boundary constraint" &&
+         entry != "Stress definition";
 }
 
 /// The entries that differ between the checkpointed run and this one, as "'name' was A in the

@@ -1,10 +1,12 @@
 // The FE2 constitutive model 'dem rev' (coupling/fe2): points at one place equal one REV
 // driven directly (bit for bit, on 1 and 2 threads), the tangent passes the macro model's
 // finite-difference check, the prestress at zero strain is the confining pressure with the
-// rim-half stress (and not with the seed's), a blown-up REV is a ConstitutiveFailure that
+// rim-half stress (and not with the seed's), basis grains inside the walls keep every REV
+// whole, a blown-up REV is a ConstitutiveFailure that
 // leaves no trace, so is an increment above the limit, and bad entries are refused by name.
 #include "common/relaxed_packing.h"
 
+#include <algorithm>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/macro/tangent_check.h>
 #include <gtest/gtest.h>
@@ -130,6 +132,63 @@ TEST(DemRevModel, PrestressIsTheConfiningPressureWithTheRimHalfStress) {
   std::printf("mean <T>11, <T>22 at zero strain over 15 REV_5: rim half %.1f, %.1f kPa; "
               "boundary formula %.1f, %.1f kPa (p = 100 kPa)\n",
               mean[0][0] / 1e3, mean[0][1] / 1e3, mean[1][0] / 1e3, mean[1][1] / 1e3);
+}
+
+// A point in a corner of the specimen: its nearest grain's REV is cut by the two walls (about
+// a quarter of an REV), while with `Basis grains = inside` every point gets a whole REV from
+// within the walls, the same as before away from them, and the prestress stays -p I.
+TEST(DemRevModel, InsideBasisGrainsKeepEveryRevWhole) {
+  const micro::Sample& s = *source();
+  const auto& w = s.walls();
+  const double left = w.point(micro::Walls::left).x(), right = w.point(micro::Walls::right).x();
+  const double bottom = w.point(micro::Walls::bottom).y(), top = w.point(micro::Walls::top).y();
+  const double radius = 2.5 * s.mean_equal_area_diameter();
+  std::vector<macro::Point<2>> x = {macro::Point<2>(left, bottom), macro::Point<2>(right, bottom),
+                                    macro::Point<2>(left, top), macro::Point<2>(right, top)};
+  const int centre = micro::central_grain(s);
+  x.push_back(macro::Point<2>(s.position(centre).x(), s.position(centre).y()));
+  auto nearest = model(1, coupling::RevStressDefinition::rim_half, 1e-9);
+  auto inside = model(1, coupling::RevStressDefinition::rim_half, 1e-9);
+  inside.set_basis_inside(true);
+  nearest.initialize(x);
+  inside.initialize(x);
+  EXPECT_EQ(inside.near_wall_points(), 4u);
+  EXPECT_EQ(nearest.near_wall_points(), 0u);
+  const int whole = nearest.point(4).members();
+  EXPECT_EQ(nearest.basis_grain(4), centre);
+  EXPECT_EQ(inside.basis_grain(4), centre);
+  for (std::size_t q = 0; q < 4; ++q) {
+    EXPECT_LT(nearest.point(q).members(), 0.6 * whole) << "corner " << q;
+    const micro::Vec2 c = s.position(inside.basis_grain(q));
+    EXPECT_GE(std::min({c.x() - left, right - c.x(), c.y() - bottom, top - c.y()}), radius)
+        << "corner " << q;
+    EXPECT_GE(inside.point(q).members(), 0.75 * whole) << "corner " << q;
+  }
+  // The prestress over 15 points spread over the packing, as above, with whole REVs.
+  std::vector<macro::Point<2>> spread;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 5; ++j)
+      spread.push_back(
+          macro::Point<2>(left + (i + 0.5) / 3 * w.width(), bottom + (j + 0.5) / 5 * w.height()));
+  auto m = model(2, coupling::RevStressDefinition::rim_half, 1e-9);
+  m.set_basis_inside(true);
+  m.initialize(spread);
+  macro::ConstitutiveOutputs out;
+  out.resize(spread.size());
+  m.evaluate(inputs(spread, 0, 0, 0), out);
+  double mean[2] = {0, 0};
+  for (std::size_t q = 0; q < spread.size(); ++q)
+    for (int i = 0; i < 2; ++i)
+      mean[i] += out.stress[q][i][i] / spread.size();
+  const double p = 1e5;
+  EXPECT_NEAR(mean[0], -p, 0.03 * p);
+  EXPECT_NEAR(mean[1], -p, 0.03 * p);
+  std::printf("corner REV_5 members: nearest %d %d %d %d, inside %d %d %d %d, whole %d; mean "
+              "<T>11, <T>22 at zero strain over 15 whole REV_5: %.1f, %.1f kPa\n",
+              nearest.point(0).members(), nearest.point(1).members(), nearest.point(2).members(),
+              nearest.point(3).members(), inside.point(0).members(), inside.point(1).members(),
+              inside.point(2).members(), inside.point(3).members(), whole, mean[0] / 1e3,
+              mean[1] / 1e3);
 }
 
 TEST(DemRevModel, BlowUpIsAConstitutiveFailureThatLeavesNoTrace) {

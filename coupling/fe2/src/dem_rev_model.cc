@@ -119,6 +119,12 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("REV size", "5", P::Integer(),
                     "REV_n at every quadrature point: the grains within n/2 mean diameters of the "
                     "basis grain, the grain nearest to the point, >= 3.");
+  prm.declare_entry("Basis grains", "inside", P::Selection("inside|nearest"),
+                    "The basis grain of a quadrature point: inside, the grain nearest to the "
+                    "point among those whose REV lies inside the specimen (centre at least the "
+                    "REV radius from every wall; a point nearer a wall takes the REV of the "
+                    "nearest such grain); nearest, the grain nearest to the point, whose REV "
+                    "near a wall is cut by it (a quarter of an REV in a corner; docs/fe2.md).");
   prm.declare_entry("Solver", "newton", P::Selection("newton|dynamic"),
                     "Interior equilibrium of an REV: newton (static, exact stiffness, condensed "
                     "tangent; falls back to the dynamics where it must) | dynamic (damped DEM, "
@@ -269,6 +275,7 @@ void DemRevModel::parse_parameters(dealii::ParameterHandler& prm) {
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
   set_parameters(n, r, threads, max_strain_increment_, prm.get_bool("Balance ranks"));
+  basis_inside_ = prm.get("Basis grains") == "inside";
 }
 
 void DemRevModel::set_parameters(int rev_size, const coupling::RevMaterialParameters& rev,
@@ -300,11 +307,51 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
   const micro::Sample& s = *source_;
   const double radius = rev_radius();
   const std::size_t n = positions.size();
+  // The candidates: every grain, or (`Basis grains = inside`) the grains whose REV circle lies
+  // inside the walls (without walls, inside the box of the centres).
+  std::vector<int> candidates;
+  double box[4] = {0, 0, 0, 0};
+  if (basis_inside_) {
+    const double inf = std::numeric_limits<double>::infinity();
+    box[0] = box[2] = inf;
+    box[1] = box[3] = -inf;
+    if (s.parameters().walls) {
+      for (int w = 0; w < 4; ++w)
+        box[w] = s.walls().wall[w].coordinate;
+    } else {
+      for (int g = 0; g < s.size(); ++g) {
+        box[0] = std::min(box[0], s.position(g).x());
+        box[1] = std::max(box[1], s.position(g).x());
+        box[2] = std::min(box[2], s.position(g).y());
+        box[3] = std::max(box[3], s.position(g).y());
+      }
+    }
+    for (int g = 0; g < s.size(); ++g) {
+      const micro::Vec2 c = s.position(g);
+      if (c.x() - box[0] >= radius && box[1] - c.x() >= radius && c.y() - box[2] >= radius &&
+          box[3] - c.y() >= radius)
+        candidates.push_back(g);
+    }
+    if (candidates.empty())
+      throw std::invalid_argument(
+          "Material model/Dem rev/Basis grains = inside: no grain of the source specimen has "
+          "its REV_" +
+          std::to_string(rev_size_) + " (radius " + std::to_string(radius) +
+          " m) inside its walls; choose a smaller REV size or Basis grains = nearest");
+  } else {
+    candidates.resize(s.size());
+    for (int g = 0; g < s.size(); ++g)
+      candidates[g] = g;
+  }
   basis_.assign(n, -1);
+  near_wall_points_ = 0;
   for (std::size_t q = 0; q < n; ++q) {
     const micro::Vec2 x = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
+    if (basis_inside_ &&
+        std::min({x.x() - box[0], box[1] - x.x(), x.y() - box[2], box[3] - x.y()}) < radius)
+      ++near_wall_points_;
     double best = std::numeric_limits<double>::infinity();
-    for (int g = 0; g < s.size(); ++g) {
+    for (const int g : candidates) {
       const double d2 = (s.position(g) - x).squaredNorm();
       if (d2 < best) {
         best = d2;

@@ -7,7 +7,9 @@
 /// - Source: the consolidated specimen (source_specimen.h), handed over with set_source()
 ///   before the FE model's setup. A quadrature point at reference position X (macro frame)
 ///   sits at X + offset in the specimen; its basis grain is the grain whose centre is nearest
-///   to it, its REV that of `REV size` n (radius n d / 2).
+///   to it among the grains whose REV lies inside the specimen (`Basis grains = inside`: the
+///   centre at least the REV radius from every wall), or among all grains (`nearest`, whose
+///   REVs near a wall are cut by it), its REV that of `REV size` n (radius n d / 2).
 /// - Kinematics: the macro strain gamma and curvature kappa of the point drive its REV
 ///   (total, from the consolidated state); the REV answers with <T>, <m> and its tangent.
 /// - The points of a rank are evaluated in parallel with OpenMP (`Threads`, default 1: one per
@@ -61,6 +63,11 @@ public:
   void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads,
                       double max_strain_increment = 0, bool balance_ranks = true);
 
+  /// `Basis grains`: true (`inside`, the entry's default) picks each point's basis grain among
+  /// the grains whose REV lies inside the walls of the source (or, without walls, the box of
+  /// its centres); false (`nearest`, the default of set_parameters) among all grains.
+  void set_basis_inside(bool inside) { basis_inside_ = inside; }
+
   /// Refuses: the REVs need the points' positions.
   void initialize(std::size_t n_points) override;
   void initialize(const std::vector<macro::Point<2>>& positions) override;
@@ -88,6 +95,9 @@ public:
   /// P or T: the points of this rank whose REV has no equilibrium in its source state under
   /// that constraint, and which therefore keep D.
   std::size_t affine_fallback_points() const { return affine_fallback_points_; }
+  /// `Basis grains = inside`: the points of this rank nearer a wall than the REV radius,
+  /// which take the REV of the nearest grain whose REV lies inside the walls.
+  std::size_t near_wall_points() const { return near_wall_points_; }
   const coupling::RevMaterialParameters& rev_parameters() const { return rev_; }
 
 private:
@@ -105,6 +115,8 @@ private:
   std::shared_ptr<const micro::Sample> source_;
   micro::Vec2 offset_{0, 0};
   int rev_size_ = 5;
+  bool basis_inside_ = false;
+  std::size_t near_wall_points_ = 0;
   int threads_ = 1;
   coupling::RevMaterialParameters rev_;
   std::vector<coupling::RevMaterialPoint> points_;
