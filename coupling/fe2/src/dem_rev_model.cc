@@ -118,7 +118,7 @@ void DemRevModel::declare_parameters(dealii::ParameterHandler& prm) {
   const coupling::RevMaterialParameters d;
   prm.declare_entry("REV size", "5", P::Integer(),
                     "REV_n at every quadrature point: the grains within n/2 mean diameters of the "
-                    "basis grain, the grain nearest to the point, >= 3.");
+                    "point's basis grain (Basis grains), >= 3.");
   prm.declare_entry("Basis grains", "inside", P::Selection("inside|nearest"),
                     "The basis grain of a quadrature point: inside, the grain nearest to the "
                     "point among those whose REV lies inside the specimen (centre at least the "
