@@ -37,6 +37,18 @@ std::vector<int> picks(const std::vector<micro::Vec2>& x, const std::vector<int>
 
 } // namespace
 
+std::vector<int> grains_inside(const std::vector<micro::Vec2>& centre,
+                               const double wall_position[4], double margin) {
+  if (!(margin >= 0))
+    throw std::invalid_argument("grains_inside: margin must be >= 0");
+  std::vector<int> inner;
+  for (int g = 0; g < static_cast<int>(centre.size()); ++g)
+    if (centre[g].x() - wall_position[0] >= margin && wall_position[1] - centre[g].x() >= margin &&
+        centre[g].y() - wall_position[2] >= margin && wall_position[3] - centre[g].y() >= margin)
+      inner.push_back(g);
+  return inner;
+}
+
 std::vector<int> select_basis_particles(const std::vector<micro::Vec2>& centre,
                                         const double wall_position[4], int count, double margin) {
   if (count < 1)
@@ -47,11 +59,7 @@ std::vector<int> select_basis_particles(const std::vector<micro::Vec2>& centre,
                          wall_position[2] + margin, wall_position[3] - margin};
   if (!(box[1] > box[0] && box[3] > box[2]))
     throw std::invalid_argument("select_basis_particles: the wall margin leaves no inner box");
-  std::vector<int> inner;
-  for (int g = 0; g < static_cast<int>(centre.size()); ++g)
-    if (centre[g].x() >= box[0] && centre[g].x() <= box[1] && centre[g].y() >= box[2] &&
-        centre[g].y() <= box[3])
-      inner.push_back(g);
+  const std::vector<int> inner = grains_inside(centre, wall_position, margin);
   if (static_cast<int>(inner.size()) <= count)
     return inner;
   // Bisection on the spacing: the number of distinct picks decreases (roughly) with h.

@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cosmic/coupling/basis_particles.h>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/micro/binary_io.h>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -309,29 +311,27 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
   const std::size_t n = positions.size();
   // The candidates: every grain, or (`Basis grains = inside`) the grains whose REV circle lies
   // inside the walls (without walls, inside the box of the centres).
-  std::vector<int> candidates;
+  std::vector<micro::Vec2> centre(s.size());
+  for (int g = 0; g < s.size(); ++g)
+    centre[g] = s.position(g);
   double box[4] = {0, 0, 0, 0};
+  std::vector<int> candidates;
   if (basis_inside_) {
-    const double inf = std::numeric_limits<double>::infinity();
-    box[0] = box[2] = inf;
-    box[1] = box[3] = -inf;
     if (s.parameters().walls) {
       for (int w = 0; w < 4; ++w)
         box[w] = s.walls().wall[w].coordinate;
     } else {
-      for (int g = 0; g < s.size(); ++g) {
-        box[0] = std::min(box[0], s.position(g).x());
-        box[1] = std::max(box[1], s.position(g).x());
-        box[2] = std::min(box[2], s.position(g).y());
-        box[3] = std::max(box[3], s.position(g).y());
+      const double inf = std::numeric_limits<double>::infinity();
+      box[0] = box[2] = inf;
+      box[1] = box[3] = -inf;
+      for (const micro::Vec2& c : centre) {
+        box[0] = std::min(box[0], c.x());
+        box[1] = std::max(box[1], c.x());
+        box[2] = std::min(box[2], c.y());
+        box[3] = std::max(box[3], c.y());
       }
     }
-    for (int g = 0; g < s.size(); ++g) {
-      const micro::Vec2 c = s.position(g);
-      if (c.x() - box[0] >= radius && box[1] - c.x() >= radius && c.y() - box[2] >= radius &&
-          box[3] - c.y() >= radius)
-        candidates.push_back(g);
-    }
+    candidates = coupling::grains_inside(centre, box, radius);
     if (candidates.empty())
       throw std::invalid_argument(
           "Material model/Dem rev/Basis grains = inside: no grain of the source specimen has "
@@ -340,8 +340,7 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
           " m) inside its walls; choose a smaller REV size or Basis grains = nearest");
   } else {
     candidates.resize(s.size());
-    for (int g = 0; g < s.size(); ++g)
-      candidates[g] = g;
+    std::iota(candidates.begin(), candidates.end(), 0);
   }
   basis_.assign(n, -1);
   near_wall_points_ = 0;
@@ -352,7 +351,7 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
       ++near_wall_points_;
     double best = std::numeric_limits<double>::infinity();
     for (const int g : candidates) {
-      const double d2 = (s.position(g) - x).squaredNorm();
+      const double d2 = (centre[g] - x).squaredNorm();
       if (d2 < best) {
         best = d2;
         basis_[q] = g;
