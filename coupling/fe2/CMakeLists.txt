@@ -3,6 +3,7 @@
 # DemRevModel::set_source, which keeps the object file, and with it the model's registration
 # (a static initialiser), in the executable.
 add_library(cosmic_fe2 STATIC
+  src/basis_grains.cc
   src/dem_rev_model.cc
   src/rank_balance.cc
   src/source_specimen.cc

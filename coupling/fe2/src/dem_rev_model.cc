@@ -1,10 +1,10 @@
+#include "basis_grains.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cosmic/coupling/basis_particles.h>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/micro/binary_io.h>
-#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -309,55 +309,12 @@ void DemRevModel::initialize(const std::vector<macro::Point<2>>& positions) {
   const micro::Sample& s = *source_;
   const double radius = rev_radius();
   const std::size_t n = positions.size();
-  // The candidates: every grain, or (`Basis grains = inside`) the grains whose REV circle lies
-  // inside the walls (without walls, inside the box of the centres).
-  std::vector<micro::Vec2> centre(s.size());
-  for (int g = 0; g < s.size(); ++g)
-    centre[g] = s.position(g);
-  double box[4] = {0, 0, 0, 0};
-  std::vector<int> candidates;
-  if (basis_inside_) {
-    if (s.parameters().walls) {
-      for (int w = 0; w < 4; ++w)
-        box[w] = s.walls().wall[w].coordinate;
-    } else {
-      const double inf = std::numeric_limits<double>::infinity();
-      box[0] = box[2] = inf;
-      box[1] = box[3] = -inf;
-      for (const micro::Vec2& c : centre) {
-        box[0] = std::min(box[0], c.x());
-        box[1] = std::max(box[1], c.x());
-        box[2] = std::min(box[2], c.y());
-        box[3] = std::max(box[3], c.y());
-      }
-    }
-    candidates = coupling::grains_inside(centre, box, radius);
-    if (candidates.empty())
-      throw std::invalid_argument(
-          "Material model/Dem rev/Basis grains = inside: no grain of the source specimen has "
-          "its REV_" +
-          std::to_string(rev_size_) + " (radius " + std::to_string(radius) +
-          " m) inside its walls; choose a smaller REV size or Basis grains = nearest");
-  } else {
-    candidates.resize(s.size());
-    std::iota(candidates.begin(), candidates.end(), 0);
-  }
-  basis_.assign(n, -1);
-  near_wall_points_ = 0;
-  for (std::size_t q = 0; q < n; ++q) {
-    const micro::Vec2 x = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
-    if (basis_inside_ &&
-        std::min({x.x() - box[0], box[1] - x.x(), x.y() - box[2], box[3] - x.y()}) < radius)
-      ++near_wall_points_;
-    double best = std::numeric_limits<double>::infinity();
-    for (const int g : candidates) {
-      const double d2 = (centre[g] - x).squaredNorm();
-      if (d2 < best) {
-        best = d2;
-        basis_[q] = g;
-      }
-    }
-  }
+  std::vector<micro::Vec2> x(n);
+  for (std::size_t q = 0; q < n; ++q)
+    x[q] = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
+  BasisChoice basis = choose_basis_grains(s, x, radius, basis_inside_, rev_size_);
+  basis_ = std::move(basis.grain);
+  near_wall_points_ = basis.near_wall;
   // One REV per point; the construction (membership, boundary, constraints) in parallel.
   std::vector<std::unique_ptr<coupling::RevMaterialPoint>> made(n);
   std::string error;
