@@ -11,6 +11,7 @@ add_library(cosmic_coupling
   src/homogenizer_index.cc
   src/basis_particles.cc
   src/rev_output.cc
+  src/ellipticity.cc
 )
 add_library(cosmic::coupling ALIAS cosmic_coupling)
 target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-STRAINS = (0.001, 0.005, 0.01, 0.015, 0.02)
+STRAINS = (0.001, 0.005, 0.01, 0.015, 0.02, 0.03)  # a run that stops earlier gives —
 
 
 def read(path):

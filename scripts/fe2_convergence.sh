@@ -8,8 +8,8 @@
 #   COSMIC_MESHES     (default "4x8 8x16 16x32")  cells in x and y of the mesh series
 #   COSMIC_SIZES      (default "5 7 9")           REV sizes of the REV-size series
 #   COSMIC_SIZE_MESH  (default "4x8")             the mesh of the REV-size series
-#   COSMIC_STEPS      (default 41)                rows of every run: the confined state and
-#                                                 40 load steps, to -2 % (--max-steps)
+#   COSMIC_STEPS      (default 61)                rows of every run: the confined state and
+#                                                 60 load steps, to -3 % (--max-steps)
 #   COSMIC_RANKS      (default 2)                 MPI ranks
 #   COSMIC_OUT        (default output/fe2_convergence)
 # Every run goes to COSMIC_OUT/mesh_<nx>x<ny> or COSMIC_OUT/rev_<n> with its own response.csv
@@ -20,7 +20,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 prm=$(realpath "${1:-apps/fe2/fe2_biaxial.prm}")
 out=${COSMIC_OUT:-output/fe2_convergence}
-steps=${COSMIC_STEPS:-41}
+steps=${COSMIC_STEPS:-61}
 mkdir -p "$out"
 mpi=(mpirun -np "${COSMIC_RANKS:-2}")
 [ "$(id -u)" = 0 ] && mpi+=(--allow-run-as-root)

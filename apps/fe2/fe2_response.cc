@@ -18,7 +18,8 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
          "cutbacks,"
          "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
-         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved,wall_released\n";
+         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved,wall_released,rev_not_elliptic,not_"
+         "elliptic\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 
@@ -114,6 +115,15 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     r.rev_seconds = max(mine, comm);
     const double mean = sum(mine, comm) / dealii::Utilities::MPI::n_mpi_processes(comm);
     r.rev_imbalance = mean > 0 ? r.rev_seconds / mean : 1.0;
+    r.rev_not_elliptic = sum(rev_model_->not_elliptic_points(), comm);
+    // The regularizations' share of dT/dγ (docs/method.md §4.2): eta / dt on every component,
+    // mu_r (γ − γᵀ) on the skew part; rows and columns 11, 12, 21, 22.
+    Eigen::Matrix4d transpose = Eigen::Matrix4d::Zero();
+    transpose(0, 0) = transpose(1, 2) = transpose(2, 1) = transpose(3, 3) = 1;
+    const Eigen::Matrix4d added =
+        problem_.viscous_modulus() * Eigen::Matrix4d::Identity() +
+        problem_.regularization().couple_modulus * (Eigen::Matrix4d::Identity() - transpose);
+    r.not_elliptic = sum(rev_model_->not_elliptic_points(added), comm);
     seen_ = t;
   }
   std::ostringstream row;
@@ -125,7 +135,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
       << ',' << r.rev_evaluations << ',' << r.rev_newton_iterations << ',' << r.rev_fallbacks << ','
       << r.rev_quasi_static << ',' << r.rev_dem_steps << ',' << std::setprecision(6)
       << r.rev_seconds << ',' << r.rev_imbalance << ',' << r.rev_flowing << ',' << r.rev_moved
-      << ',' << r.wall_released << '\n';
+      << ',' << r.wall_released << ',' << r.rev_not_elliptic << ',' << r.not_elliptic << '\n';
   csv_ += row.str();
   std::ostringstream history;
   history << std::setprecision(6);

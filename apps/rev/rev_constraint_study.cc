@@ -16,9 +16,11 @@
 // FE2 default). --relaxation and --quasi-static set the fallback of the REVs (the entries
 // Relaxation and Quasi-static tolerance of fe2_biaxial, rev_material_point.h). Writes FILE (default
 // DIR/../rev_constraints.csv): one row per size, constraint and increment with the means over the
-// points that still have an equilibrium. Prints the summary table: secant stiffness at -0.1 %, peak
-// -T22 and its strain, T22 at -1, -2 and -5 %, eps_v at the peak and at the end, failed points and
-// the cost per evaluation; the DEM's row from its response.csv.
+// points that still have an equilibrium, and the mean ellipticity indicator of their tangents and
+// the fraction of them that have lost it (ellipticity.h, docs/method.md §4.5). Prints the summary
+// table: secant stiffness at -0.1 %, peak -T22 and its strain, T22 at -1, -2 and -5 %, eps_v at the
+// peak and at the end, failed points, the cost per evaluation, and the strains at which the first
+// point and half of them lose ellipticity; the DEM's row from its response.csv.
 #include "../dem/biaxial_parameters.h"
 #include "cli.h"
 #include "options.h"
@@ -26,6 +28,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cosmic/coupling/basis_particles.h>
+#include <cosmic/coupling/ellipticity.h>
 #include <cosmic/coupling/rev_material_point.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cstdio>
@@ -40,6 +43,7 @@ using namespace cosmic;
 
 struct Curve {
   std::vector<double> eps22, eps11, eps_v, T22;
+  std::vector<double> ellipticity; ///< of the REV's tangent (ellipticity.h); not in the DEM's
 };
 
 /// The summary of a -T22(-eps22) curve.
@@ -156,6 +160,8 @@ PointPath drive(const micro::Sample& source, int basis, double radius,
       out.curve.eps11.push_back(k.strain(0, 0));
       out.curve.eps_v.push_back(k.strain(0, 0) + k.strain(1, 1));
       out.curve.T22.push_back(a.stress(1, 1));
+      out.curve.ellipticity.push_back(
+          coupling::ellipticity(r->tangent.topLeftCorner<4, 4>()).indicator);
       point.commit();
     }
   } catch (const std::exception& e) {
@@ -241,7 +247,7 @@ int main(int argc, char** argv) {
     std::ofstream csv(output);
     if (!csv)
       throw std::runtime_error("cannot write " + output);
-    csv << "size,constraint,increment,points,eps22,eps11,eps_v,T22\n";
+    csv << "size,constraint,increment,points,eps22,eps11,eps_v,T22,ellipticity,nonelliptic\n";
     std::printf("Homogeneous biaxial path, <T>11 = -p = %.0f kPa, to eps22 = -%.1f %% in %ld "
                 "increments; means over the points\n",
                 -bp.pressure / 1e3, 100 * final_strain, increments);
@@ -286,13 +292,17 @@ int main(int argc, char** argv) {
               first_failure = p.failure;
           }
         }
+        // Where the points' tangents lose ellipticity: the first of them, and half of them.
+        double first_loss = -1, half_loss = -1;
         for (long i = 0; i <= increments; ++i) {
-          double e11 = 0, t22 = 0;
-          int alive = 0;
+          double e11 = 0, t22 = 0, elliptic = 0;
+          int alive = 0, lost = 0;
           for (const auto& p : paths)
             if (static_cast<long>(p.curve.eps22.size()) > i) {
               e11 += p.curve.eps11[i];
               t22 += p.curve.T22[i];
+              elliptic += p.curve.ellipticity[i];
+              lost += p.curve.ellipticity[i] <= 0;
               ++alive;
             }
           if (alive == 0)
@@ -303,12 +313,28 @@ int main(int argc, char** argv) {
           mean.eps_v.push_back(e11 / alive + e22);
           mean.T22.push_back(t22 / alive);
           csv << n << ',' << labels[kind] << ',' << i << ',' << alive << ',' << e22 << ','
-              << e11 / alive << ',' << e11 / alive + e22 << ',' << t22 / alive << '\n';
+              << e11 / alive << ',' << e11 / alive + e22 << ',' << t22 / alive << ','
+              << elliptic / alive << ',' << static_cast<double>(lost) / alive << '\n';
+          if (lost > 0 && first_loss < 0)
+            first_loss = -e22;
+          if (2 * lost >= alive && half_loss < 0)
+            half_loss = -e22;
         }
         std::ostringstream extra;
         extra.precision(3);
         extra << basis.size() << " points, " << failed << " failed, "
               << 1e3 * seconds / std::max(1L, evaluations) << " ms/evaluation";
+        const auto percent = [](double e) {
+          std::ostringstream o;
+          o.precision(3);
+          if (e < 0)
+            o << "not";
+          else
+            o << 100 * e << " %";
+          return o.str();
+        };
+        extra << "; not elliptic: the first at " << percent(first_loss) << ", half at "
+              << percent(half_loss);
         if (!first_failure.empty())
           extra << " (first: " << first_failure << ")";
         const std::string name = std::string(labels[kind]) + " REV_" + std::to_string(n);

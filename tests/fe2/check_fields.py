@@ -12,6 +12,8 @@ Asserts, at the last output step of RUN_NP1 (its response.csv gives eps22 and ep
 - the REV diagnostics: the fractions of points that fell back, are quasi-static or flow lie in
   [0, 1], REVs did Newton iterations, and the accepted states are stable (cell mean of the
   smallest pivot ratio >= -1e-5);
+- the REV ellipticity: indicators within [-1, 1], fractions within [0, 1], and a cell without a
+  point that admits a band has a positive mean indicator, one with only such points not;
 and that RUN_NP2's pieces, merged, hold the same points with the same u, phi and REV Newton
 iterations (each REV does the same work on any rank count) to 1e-6 of their largest value (1 rank = 2 ranks; the files hold Float32, whose resolution is 6e-8). Bounds
 relative to the motion of a face are 1e-6 for the same reason.
@@ -74,6 +76,15 @@ def main(run1, run2):
         v = g.point_data[name]
         if not (v.min() >= 0 and v.max() <= 1):
             fail(f"{name} outside [0, 1]: [{v.min()}, {v.max()}]")
+    # Ellipticity (docs/method.md 4.5): the indicator lies in [-1, 1]; a cell none of whose points
+    # admits a band has a positive mean indicator, one all of whose points do a mean <= 0.
+    ell, lost = g.point_data["rev_ellipticity"], g.point_data["rev_not_elliptic"]
+    if not (ell.min() >= -1 - 1e-6 and ell.max() <= 1 + 1e-6 and lost.min() >= 0 and lost.max() <= 1):
+        fail(f"rev_ellipticity in [{ell.min()}, {ell.max()}], rev_not_elliptic in [{lost.min()}, {lost.max()}]")
+    if (ell[lost == 0] <= 0).any() or (ell[lost >= 1 - 1e-6] > 0).any():
+        fail("rev_ellipticity and rev_not_elliptic disagree")
+    print(f"REV ellipticity: cell means in [{ell.min():.3f}, {ell.max():.3f}], "
+          f"largest fraction of points without it {lost.max():.3f}")
     if not g.point_data["rev_newton_iterations"].max() > 0:
         fail("no REV did a Newton iteration")
     pivot = g.point_data["rev_min_pivot_ratio"].min()

@@ -8,8 +8,8 @@
 namespace cosmic::fe2 {
 
 struct BasisChoice {
-  std::vector<int> grain;     ///< the basis grain of each point
-  std::size_t near_wall = 0;  ///< `inside`: the points nearer a wall than the REV radius
+  std::vector<int> grain;    ///< the basis grain of each point
+  std::size_t near_wall = 0; ///< `inside`: the points nearer a wall than the REV radius
 };
 
 /// For each point x (in the source's frame), the grain nearest to it: among all grains

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cosmic/coupling/ellipticity.h>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/micro/binary_io.h>
 #include <sstream>
@@ -525,10 +526,21 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     throw macro::ConstitutiveFailure(failure);
 }
 
+namespace {
+/// The ellipticity indicator of a response's tangent dT/dγ plus `added`; 1 (nothing lost) for a
+/// response without a finite tangent.
+double ellipticity_of(const coupling::RevMaterialResponse& r,
+                      const Eigen::Matrix4d& added = Eigen::Matrix4d::Zero()) {
+  const Eigen::Matrix4d c = r.tangent.topLeftCorner<4, 4>() + added;
+  return c.allFinite() ? coupling::ellipticity(c).indicator : 1.0;
+}
+} // namespace
+
 std::vector<macro::PointField> DemRevModel::diagnostics() const {
-  std::vector<macro::PointField> f = {{"rev_fallback", {}}, {"rev_quasi_static", {}},
-                                      {"rev_flowing", {}},  {"rev_newton_iterations", {}},
-                                      {"rev_residual", {}}, {"rev_min_pivot_ratio", {}}};
+  std::vector<macro::PointField> f = {{"rev_fallback", {}},    {"rev_quasi_static", {}},
+                                      {"rev_flowing", {}},     {"rev_newton_iterations", {}},
+                                      {"rev_residual", {}},    {"rev_min_pivot_ratio", {}},
+                                      {"rev_ellipticity", {}}, {"rev_not_elliptic", {}}};
   for (auto& x : f)
     x.values.reserve(responses_.size());
   for (const auto& r : responses_) {
@@ -538,8 +550,18 @@ std::vector<macro::PointField> DemRevModel::diagnostics() const {
     f[3].values.push_back(r.newton_iterations);
     f[4].values.push_back(r.newton_residual);
     f[5].values.push_back(r.min_pivot_ratio);
+    const double e = ellipticity_of(r);
+    f[6].values.push_back(e);
+    f[7].values.push_back(e <= 0);
   }
   return f;
+}
+
+std::size_t DemRevModel::not_elliptic_points(const Eigen::Matrix4d& added) const {
+  std::size_t n = 0;
+  for (const auto& r : responses_)
+    n += ellipticity_of(r, added) <= 0;
+  return n;
 }
 
 void DemRevModel::commit() {

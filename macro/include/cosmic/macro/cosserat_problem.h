@@ -127,6 +127,10 @@ public:
     double rms = 0;
   };
   ViscousStress viscous_stress() const;
+  /// eta / dt of the step solved last [Pa]: the viscous regularization adds it times the identity
+  /// to the tangent dT/dgamma (and eta l^2 / dt to dm/dkappa); zero without it.
+  double viscous_modulus() const { return viscous_modulus_; }
+  const RegularizationParameters& regularization() const { return regularization_; }
 
   /// Adds the elastic Cosserat regularization (RegularizationParameters) to the model's
   /// response from the next assembly on; before setup() or between steps.

@@ -86,8 +86,14 @@ public:
   const RevStatistics& last_statistics() const { return statistics_; }
   /// What each point's REV did in the last evaluation, for the field output (one value per
   /// point): rev_fallback, rev_quasi_static, rev_flowing (0/1), rev_newton_iterations, and
-  /// rev_residual and rev_min_pivot_ratio of its last static solve (RevMaterialResponse).
+  /// rev_residual and rev_min_pivot_ratio of its last static solve (RevMaterialResponse), and
+  /// rev_ellipticity, the ellipticity indicator of its tangent dT/dγ, with rev_not_elliptic
+  /// (0/1: the indicator is <= 0; coupling/ellipticity.h, docs/method.md §4.5).
   std::vector<macro::PointField> diagnostics() const;
+  /// The points of this rank whose last tangent dT/dγ, plus `added` (e.g. the macro
+  /// regularizations' share, rows and columns in the order 11, 12, 21, 22), has lost ellipticity
+  /// (indicator <= 0).
+  std::size_t not_elliptic_points(const Eigen::Matrix4d& added = Eigen::Matrix4d::Zero()) const;
   /// Sums over every evaluation so far (rejected attempts included); max_point_seconds is the
   /// largest of any evaluation.
   const RevStatistics& total_statistics() const { return totals_; }
