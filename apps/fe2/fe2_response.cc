@@ -18,8 +18,8 @@ Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& 
          "cutbacks,"
          "line_search_cuts,residual,stalled,extrapolated,"
          "rev_evaluations,rev_newton_iterations,rev_fallbacks,rev_quasi_static,rev_dem_steps,"
-         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved,wall_released,rev_not_elliptic,not_"
-         "elliptic\n";
+         "rev_seconds,rev_load_imbalance,rev_flowing,rev_moved,wall_released,"
+         "rev_not_elliptic,not_elliptic\n";
   newton_csv_ = "step,iteration,residual\n";
 }
 

@@ -21,7 +21,7 @@ struct Fe2Row {
   std::size_t rev_moved = 0;
   std::size_t wall_released = 0; ///< u1 DoFs of the side faces off their unilateral walls
   /// points whose REV tangent dT/dγ has lost ellipticity (docs/method.md §4.5), and those whose
-  /// tangent with the viscous and the Cosserat regularization's shares has
+  /// tangent with the shares of the viscous and the Cosserat regularization has lost it
   std::size_t rev_not_elliptic = 0, not_elliptic = 0;
   long long rev_dem_steps = 0;
   double rev_seconds = 0, rev_imbalance = 0; ///< max over ranks; max / mean over ranks

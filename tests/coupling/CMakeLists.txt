@@ -9,6 +9,7 @@ add_executable(test_coupling
   test_rev_flow.cc
   test_rev_steady_flow.cc
   test_ellipticity.cc
+  test_rev_ellipticity.cc
 )
 target_link_libraries(test_coupling PRIVATE cosmic::coupling cosmic::test_common GTest::gtest_main cosmic::warnings)
 gtest_discover_tests(test_coupling TEST_PREFIX coupling. DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
