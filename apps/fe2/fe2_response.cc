@@ -115,7 +115,6 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     r.rev_seconds = max(mine, comm);
     const double mean = sum(mine, comm) / dealii::Utilities::MPI::n_mpi_processes(comm);
     r.rev_imbalance = mean > 0 ? r.rev_seconds / mean : 1.0;
-    r.rev_not_elliptic = sum(rev_model_->not_elliptic_points(), comm);
     // The regularizations' share of dT/dγ (docs/method.md §4.2): eta / dt on every component,
     // mu_r (γ − γᵀ) on the skew part; rows and columns 11, 12, 21, 22.
     Eigen::Matrix4d transpose = Eigen::Matrix4d::Zero();
@@ -123,7 +122,9 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     const Eigen::Matrix4d added =
         problem_.viscous_modulus() * Eigen::Matrix4d::Identity() +
         problem_.regularization().couple_modulus * (Eigen::Matrix4d::Identity() - transpose);
-    r.not_elliptic = sum(rev_model_->not_elliptic_points(added), comm);
+    const fe2::DemRevModel::NotElliptic lost = rev_model_->not_elliptic_points(added);
+    r.rev_not_elliptic = sum(lost.rev, comm);
+    r.not_elliptic = sum(lost.with_added, comm);
     seen_ = t;
   }
   std::ostringstream row;

@@ -557,10 +557,14 @@ std::vector<macro::PointField> DemRevModel::diagnostics() const {
   return f;
 }
 
-std::size_t DemRevModel::not_elliptic_points(const Eigen::Matrix4d& added) const {
-  std::size_t n = 0;
-  for (const auto& r : responses_)
-    n += ellipticity_of(r, added) <= 0;
+DemRevModel::NotElliptic DemRevModel::not_elliptic_points(const Eigen::Matrix4d& added) const {
+  NotElliptic n;
+  const bool none = added.isZero(0.0);
+  for (const auto& r : responses_) {
+    const bool lost = ellipticity_of(r) <= 0;
+    n.rev += lost;
+    n.with_added += none ? lost : ellipticity_of(r, added) <= 0;
+  }
   return n;
 }
 

@@ -90,10 +90,13 @@ public:
   /// rev_ellipticity, the ellipticity indicator of its tangent dT/dγ, with rev_not_elliptic
   /// (0/1: the indicator is <= 0; coupling/ellipticity.h, docs/method.md §4.5).
   std::vector<macro::PointField> diagnostics() const;
-  /// The points of this rank whose last tangent dT/dγ, plus `added` (e.g. the macro
-  /// regularizations' share, rows and columns in the order 11, 12, 21, 22), has lost ellipticity
-  /// (indicator <= 0).
-  std::size_t not_elliptic_points(const Eigen::Matrix4d& added = Eigen::Matrix4d::Zero()) const;
+  /// The points of this rank whose last tangent dT/dγ has lost ellipticity (indicator <= 0):
+  /// `rev` of the REV's tangent alone, `with_added` of it plus `added` (e.g. the macro
+  /// regularizations' share, rows and columns in the order 11, 12, 21, 22).
+  struct NotElliptic {
+    std::size_t rev = 0, with_added = 0;
+  };
+  NotElliptic not_elliptic_points(const Eigen::Matrix4d& added) const;
   /// Sums over every evaluation so far (rejected attempts included); max_point_seconds is the
   /// largest of any evaluation.
   const RevStatistics& total_statistics() const { return totals_; }
