@@ -18,3 +18,6 @@ target_link_libraries(rev_tangent_check PRIVATE cosmic::rev_study_driver cosmic:
 # REV material points under the boundary constraints D, P and T on the homogeneous path.
 add_executable(rev_constraint_study rev_constraint_study.cc)
 target_link_libraries(rev_constraint_study PRIVATE cosmic::coupling cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)
+# REV material points in simple shear at constant normal stress, towards the critical state.
+add_executable(rev_shear_study rev_shear_study.cc)
+target_link_libraries(rev_shear_study PRIVATE cosmic::coupling cosmic::dem_app_parameters cosmic::app_cli cosmic::warnings)

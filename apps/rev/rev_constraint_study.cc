@@ -21,16 +21,14 @@
 // table: secant stiffness at -0.1 %, peak -T22 and its strain, T22 at -1, -2 and -5 %, eps_v at the
 // peak and at the end, failed points, the cost per evaluation, and the strains at which the first
 // point and half of them lose ellipticity; the DEM's row from its response.csv.
-#include "../dem/biaxial_parameters.h"
 #include "cli.h"
 #include "options.h"
+#include "rev_study_options.h"
 
 #include <algorithm>
 #include <chrono>
-#include <cosmic/coupling/basis_particles.h>
 #include <cosmic/coupling/ellipticity.h>
 #include <cosmic/coupling/rev_material_point.h>
-#include <cosmic/micro/snapshot_io.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -172,20 +170,6 @@ PointPath drive(const micro::Sample& source, int basis, double radius,
   return out;
 }
 
-std::vector<long> parse_sizes(const std::string& list) {
-  std::vector<long> sizes;
-  std::stringstream s(list);
-  for (std::string f; std::getline(s, f, ',');) {
-    const auto v = apps::integer_option("--sizes", f, 3);
-    if (!v)
-      throw std::invalid_argument("--sizes: '" + list + "'");
-    if (std::find(sizes.begin(), sizes.end(), *v) != sizes.end())
-      throw std::invalid_argument("--sizes: " + f + " is listed twice");
-    sizes.push_back(*v);
-  }
-  return sizes;
-}
-
 void print_row(const char* name, const Summary& s, const std::string& extra) {
   std::printf("%-14s %9.1f %9.1f %8.2f %9.1f %9.1f %9.1f %8.2f %8.2f  %s\n", name, s.secant / 1e6,
               s.peak / 1e3, 100 * s.peak_strain, -s.at1 / 1e3, -s.at2 / 1e3, -s.at5 / 1e3,
@@ -195,58 +179,35 @@ void print_row(const char* name, const Summary& s, const std::string& extra) {
 } // namespace
 
 int main(int argc, char** argv) {
-  std::string input = "output/dem_biaxial", output, sizes_arg = "5,9,19", kinds_arg = "D,P,T";
-  std::string relaxation = "continuation", quasi_text = "0";
-  long count = 12, increments = 100, threads = 2;
-  double final_strain = 0.05, quasi_static = 0;
-  std::vector<int> kinds;
-  std::string final_text = "0.05";
+  apps::PathStudyOptions o;
+  o.sizes = "5,9,19";
+  o.constraints = "D,P,T";
+  o.relaxation = "continuation";
+  o.quasi = "0";
+  o.final_text = "0.05";
+  double final_strain = 0.05;
   apps::Options options("rev_constraint_study");
-  options.text("--input", &input, "the dem_biaxial output folder", "DIR")
-      .text("--sizes", &sizes_arg, "REV sizes, comma-separated", "5,9,19")
-      .text("--constraints", &kinds_arg, "of D, P and T, comma-separated", "D,P,T")
-      .integer("--count", &count, 1, "REVs per size")
-      .text("--final", &final_text, "final |eps22| of the path, in (0, 0.5)", "E")
-      .integer("--increments", &increments, 1, "increments of the path")
-      .text("--relaxation", &relaxation, "the REVs' fallback relaxation", "continuation|descent")
-      .text("--quasi-static", &quasi_text, "the REVs' quasi-static tolerance (0: off)", "TOL")
-      .text("--output", &output, "the table (default: rev_constraints.csv beside the input)",
-            "FILE")
-      .integer("--threads", &threads, 1, "OpenMP threads");
+  o.add_to(options, "final |eps22| of the path, in (0, 0.5)", "E", "rev_constraints.csv");
   try {
-    if (!options.parse(argc, argv))
+    if (!o.parse(options, argc, argv, 0.5, false, "a strain"))
       return 0;
-    const auto x = apps::parse_number(final_text);
-    final_strain = x.value_or(0.0);
-    if (!x || !(final_strain > 0 && final_strain < 0.5))
-      throw apps::UsageError("--final needs a strain in (0, 0.5), got '" + final_text + "'");
-    if (relaxation != "continuation" && relaxation != "descent")
-      throw apps::UsageError("--relaxation is continuation or descent, not '" + relaxation + "'");
-    const auto t = apps::parse_number(quasi_text);
-    quasi_static = t.value_or(-1.0);
-    if (!t || !(quasi_static >= 0))
-      throw apps::UsageError("--quasi-static needs a tolerance >= 0, got '" + quasi_text + "'");
-    for (const char* c : {"D", "P", "T"})
-      if (("," + kinds_arg + ",").find(std::string(",") + c + ",") != std::string::npos)
-        kinds.push_back(c[0] == 'D' ? 0 : c[0] == 'P' ? 1 : 2);
-    if (kinds.empty() || kinds_arg.find_first_not_of("DPT,") != std::string::npos)
-      throw apps::UsageError("--constraints lists D, P and/or T, not '" + kinds_arg + "'");
+    final_strain = o.final_value;
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
   }
-  if (output.empty())
-    output = (std::filesystem::path(input).parent_path() / "rev_constraints.csv").string();
+  const std::string& input = o.input;
+  const long count = o.count, increments = o.increments, threads = o.threads;
+  const double quasi_static = o.quasi_static;
   try {
-    const std::vector<long> sizes = parse_sizes(sizes_arg);
-    const micro::BiaxialParameters bp = apps::read_biaxial_run(input);
-    const auto ref = micro::read_snapshot(input + "/snapshots/snapshot_0000.bin");
-    const micro::Sample source = micro::sample_from_snapshot(bp, ref, true);
+    const std::vector<long> sizes = apps::parse_rev_sizes(o.sizes);
+    const apps::StudySpecimen specimen(input);
+    const micro::BiaxialParameters& bp = specimen.parameters;
+    const micro::Sample& source = specimen.sample;
     const Curve dem = read_dem_curve(input + "/response.csv");
-    const double d = source.mean_equal_area_diameter();
-    std::ofstream csv(output);
+    std::ofstream csv(o.output);
     if (!csv)
-      throw std::runtime_error("cannot write " + output);
+      throw std::runtime_error("cannot write " + o.output);
     csv << "size,constraint,increment,points,eps22,eps11,eps_v,T22,ellipticity,nonelliptic\n";
     std::printf("Homogeneous biaxial path, <T>11 = -p = %.0f kPa, to eps22 = -%.1f %% in %ld "
                 "increments; means over the points\n",
@@ -254,24 +215,12 @@ int main(int argc, char** argv) {
     std::printf("%-14s %9s %9s %8s %9s %9s %9s %8s %8s\n", "", "E0.1 MPa", "peak kPa", "at %",
                 "-T22 1%", "-T22 2%", "-T22 5%", "ev pk %", "ev end %");
     print_row("DEM", summarize(dem), "(" + input + "/response.csv)");
-    const coupling::RevBoundary boundaries[] = {coupling::RevBoundary::affine,
-                                                coupling::RevBoundary::periodic,
-                                                coupling::RevBoundary::minimal};
-    const char* labels[] = {"D", "P", "T"};
     for (const long n : sizes) {
-      const double radius = 0.5 * static_cast<double>(n) * d;
-      const auto basis = coupling::select_basis_particles(
-          ref.centre, ref.wall_position, static_cast<std::size_t>(count), radius + 0.5 * d);
-      if (basis.empty())
-        throw std::runtime_error("no grain lies a REV_" + std::to_string(n) +
-                                 " radius from every wall");
-      for (const int kind : kinds) {
-        coupling::RevMaterialParameters params;
-        params.stress = coupling::RevStressDefinition::rim_half;
-        params.boundary = boundaries[kind];
-        params.relaxation = relaxation == "descent" ? coupling::RevRelaxation::descent
-                                                    : coupling::RevRelaxation::continuation;
-        params.quasi_static_tolerance = quasi_static;
+      const double radius = specimen.radius(n);
+      const std::vector<int> basis = specimen.basis(n, count);
+      for (const auto& kind : o.kinds) {
+        const coupling::RevMaterialParameters params =
+            apps::study_rev_parameters(kind.boundary, o.relaxation, quasi_static);
         std::vector<PointPath> paths(basis.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)
@@ -312,7 +261,7 @@ int main(int argc, char** argv) {
           mean.eps11.push_back(e11 / alive);
           mean.eps_v.push_back(e11 / alive + e22);
           mean.T22.push_back(t22 / alive);
-          csv << n << ',' << labels[kind] << ',' << i << ',' << alive << ',' << e22 << ','
+          csv << n << ',' << kind.label << ',' << i << ',' << alive << ',' << e22 << ','
               << e11 / alive << ',' << e11 / alive + e22 << ',' << t22 / alive << ','
               << elliptic / alive << ',' << static_cast<double>(lost) / alive << '\n';
           if (lost > 0 && first_loss < 0)
@@ -337,12 +286,12 @@ int main(int argc, char** argv) {
               << percent(half_loss);
         if (!first_failure.empty())
           extra << " (first: " << first_failure << ")";
-        const std::string name = std::string(labels[kind]) + " REV_" + std::to_string(n);
+        const std::string name = std::string(kind.label) + " REV_" + std::to_string(n);
         print_row(name.c_str(), summarize(mean), extra.str());
         std::fflush(stdout);
       }
     }
-    std::printf("Written: %s\n", output.c_str());
+    std::printf("Written: %s\n", o.output.c_str());
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

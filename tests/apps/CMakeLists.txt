@@ -2,6 +2,7 @@
 # cosmic::rev_study_driver (apps/rev); no deal.II, so they run in every configuration.
 add_executable(test_apps
   test_biaxial_run.cc
+  test_local_strain.cc
   test_rev_study.cc
 )
 target_link_libraries(test_apps PRIVATE cosmic::dem_run cosmic::rev_study_driver cosmic::test_common
@@ -127,3 +128,23 @@ add_test(NAME app.rev_tangent_check.tiny_run
          COMMAND $<TARGET_FILE:rev_tangent_check> --input ${work}/out_tiny --snapshot 3 --size 3
                  --count 2)
 set_tests_properties(app.rev_tangent_check.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run)
+
+# The REVs of the tiny run in simple shear at constant p: the control holds -p, the shear
+# stiffness is positive and the dense packing dilates (check_rev_shear.py).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME app.rev_shear_study.tiny_run
+         COMMAND bash -c "$0 --input $1 --sizes 3 --count 4 --final 0.05 --increments 5 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 1e-2"
+                 $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear.csv
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
+add_test(NAME app.rev_shear_study.refuses.bad_final
+         COMMAND ${expect} "--final" 1 $<TARGET_FILE:rev_shear_study> --final 3)
+# The neighbourhoods' strain of the tiny run (not localized at 0.3 %): their mean is the
+# walls' strain (check_local_strain.py).
+add_test(NAME app.dem_local_strain.tiny_run
+         COMMAND bash -c "$0 --input $1 --size 3 --output $2.csv > $2.txt && ${Python3_EXECUTABLE} $3 $2.txt 0.2"
+                 $<TARGET_FILE:dem_local_strain> ${work}/out_tiny ${work}/tiny_local_strain
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_local_strain.py)
+add_test(NAME app.dem_local_strain.refuses.missing_run
+         COMMAND ${expect} "no_such_run" 1 $<TARGET_FILE:dem_local_strain> --input ${work}/no_such_run)
+set_tests_properties(app.rev_shear_study.tiny_run app.dem_local_strain.tiny_run PROPERTIES
+                     FIXTURES_REQUIRED dem_tiny_run)

@@ -1,0 +1,271 @@
+// rev_shear_study: REV material points in simple shear at constant normal stress, towards
+// their critical state (docs/fe2.md, "How far an REV dilates").
+//
+//   rev_shear_study [--input DIR] [--sizes 5,9] [--constraints P] [--count K] [--final G]
+//                   [--increments N] [--relaxation continuation|descent] [--quasi-static TOL]
+//                   [--output FILE] [--threads T]
+//
+// DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm and its
+// consolidated state snapshots/snapshot_0000.bin. For each size n, about K (default 12) basis
+// grains spread over the specimen carry REV_n material points (rev_constraint_study's choice).
+// Each is driven in N (default 100) equal increments of the shear gamma12 = gamma21 = gamma / 2
+// to gamma = G (default 0.5), with gamma11 and gamma22 adjusted in every increment (Newton on the
+// REV's own tangent) until <T>11 = <T>22 = -p (to the quasi-static tolerance times p, or 1e-3 p
+// without it): the homogeneous simple shear of a layer under
+// the confining pressure, its grains' mean rotation that of the continuum (kappa = 0). This is
+// the test that takes a granular material to its critical state: the shear stress ratio
+// tau / p, tau = (<T>12 + <T>21) / 2, and the volume change eps_v = gamma11 + gamma22 level
+// off. (The REV's skew stress is not held: under P its grains' mean rotation is free, and a
+// skew strain moves the REV rigidly.) Writes FILE (default
+// DIR/../rev_shear.csv): one row per size, constraint, point and increment held, with the
+// path's final shear G (a point whose last row is below it was lost there). Prints per size and
+// constraint: the peak tau / p and its shear, tau / p and eps_v at the end, the dilatancy d eps_v /
+// d gamma over the last tenth of the path, where the first point and half of them lose ellipticity,
+// failed points and the cost per evaluation, and per point where it lost -p (its shear and eps_v
+// there).
+#include "cli.h"
+#include "options.h"
+#include "rev_study_options.h"
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <cosmic/coupling/ellipticity.h>
+#include <cosmic/coupling/rev_material_point.h>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <utility>
+
+namespace {
+
+using namespace cosmic;
+
+/// One REV's path: per increment the shear, the volume change, tau / p, the normal stresses
+/// held and the ellipticity indicator of its tangent.
+struct ShearPath {
+  std::vector<double> gamma, eps_v, tau_ratio, ellipticity;
+  std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
+  bool failed = false;
+  std::string failure;
+  double seconds = 0;
+  long evaluations = 0;
+};
+
+/// The REV's kinematics for the shear g and the adjusted normal strains x = (gamma11, gamma22).
+coupling::CosseratKinematics shear_kinematics(double g, const Eigen::Vector2d& x) {
+  coupling::CosseratKinematics k;
+  k.strain(0, 0) = x(0);
+  k.strain(1, 1) = x(1);
+  k.strain(0, 1) = 0.5 * g;
+  k.strain(1, 0) = 0.5 * g;
+  return k;
+}
+
+/// One REV in simple shear under -p on both normals, held to `tolerance` p; stops at the first
+/// increment without an equilibrium or whose stresses cannot be held.
+ShearPath drive(const micro::Sample& source, int basis, double radius,
+                const coupling::RevMaterialParameters& params, double pressure, double final_shear,
+                int increments, double tolerance) {
+  ShearPath out;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    coupling::RevMaterialPoint point(source, basis, radius, params);
+    Eigen::Vector2d x = Eigen::Vector2d::Zero(), last_change = Eigen::Vector2d::Zero();
+    for (int i = 0; i <= increments; ++i) {
+      const double g = final_shear * i / increments;
+      const Eigen::Vector2d start = x;
+      x += last_change; // the last increment's change of the unknowns: the predictor
+      const coupling::RevMaterialResponse* r = nullptr;
+      bool held = false;
+      double worst = 0;
+      for (int it = 0; it < 30 && !held; ++it) {
+        r = &point.evaluate(shear_kinematics(g, x), true);
+        ++out.evaluations;
+        if (!r->converged)
+          throw std::runtime_error("no equilibrium at gamma = " + std::to_string(g) +
+                                   " (residual " + std::to_string(r->newton_residual) + ")");
+        const Eigen::Matrix2d& T = r->average.stress;
+        const Eigen::Vector2d miss(T(0, 0) + pressure, T(1, 1) + pressure);
+        worst = miss.cwiseAbs().maxCoeff();
+        held = worst < tolerance * pressure;
+        if (held)
+          break;
+        // d(miss) / d(gamma11, gamma22): rows and columns 11 and 22 of the tangent (component
+        // order 11, 12, 21, 22).
+        const Eigen::Matrix<double, 6, 6>& C = r->tangent;
+        Eigen::Matrix2d J;
+        J << C(0, 0), C(0, 3), C(3, 0), C(3, 3);
+        const Eigen::FullPivLU<Eigen::Matrix2d> lu(J);
+        if (!lu.isInvertible())
+          throw std::runtime_error("singular stress control at gamma = " + std::to_string(g));
+        Eigen::Vector2d dx = lu.solve(-miss);
+        // At most 1 % of strain per correction: a nearly singular tangent asks more.
+        const double largest = dx.cwiseAbs().maxCoeff();
+        if (largest > 0.01)
+          dx *= 0.01 / largest;
+        x += dx;
+      }
+      if (!held) {
+        std::ostringstream m;
+        m << "-p not held at gamma = " << g << " (off by " << 100 * worst / pressure
+          << " % of p; eps_v was " << 100 * (start(0) + start(1)) << " %)";
+        throw std::runtime_error(m.str());
+      }
+      const Eigen::Matrix2d& T = r->average.stress;
+      out.gamma.push_back(g);
+      out.eps_v.push_back(x(0) + x(1));
+      out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
+      out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
+      out.ellipticity.push_back(coupling::ellipticity(r->tangent.topLeftCorner<4, 4>()).indicator);
+      point.commit();
+      last_change = x - start;
+    }
+  } catch (const std::exception& e) {
+    out.failed = true;
+    out.failure = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::string percent(double e) {
+  std::ostringstream o;
+  o.precision(3);
+  if (e < 0)
+    o << "not";
+  else
+    o << 100 * e << " %";
+  return o.str();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  apps::PathStudyOptions o;
+  o.sizes = "5,9";
+  o.constraints = "P";
+  o.relaxation = "descent";
+  o.quasi = "1e-2";
+  o.final_text = "0.5";
+  double final_shear = 0.5;
+  apps::Options options("rev_shear_study");
+  o.add_to(options, "final shear gamma12 + gamma21, in (0, 2]", "G", "rev_shear.csv");
+  try {
+    if (!o.parse(options, argc, argv, 2, true, "a shear"))
+      return 0;
+    final_shear = o.final_value;
+  } catch (const apps::UsageError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+  const std::string& input = o.input;
+  const long count = o.count, increments = o.increments, threads = o.threads;
+  const double quasi_static = o.quasi_static;
+  try {
+    const std::vector<long> sizes = apps::parse_rev_sizes(o.sizes);
+    const apps::StudySpecimen specimen(input);
+    const micro::BiaxialParameters& bp = specimen.parameters;
+    const micro::Sample& source = specimen.sample;
+    const double p = bp.pressure; // the confining pressure, > 0
+    std::ofstream csv(o.output);
+    if (!csv)
+      throw std::runtime_error("cannot write " + o.output);
+    csv << "size,constraint,point,grain,increment,gamma,eps_v,tau_over_p,T11_over_p,T22_over_p,"
+           "ellipticity,final\n";
+    std::printf("Simple shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld "
+                "increments; means over the points\n",
+                -p / 1e3, final_shear, increments);
+    std::printf("%-10s %8s %8s %8s %8s %8s %9s  %s\n", "", "peak t/p", "at gam", "end t/p",
+                "ev pk %", "ev end %", "dev/dgam", "points, cost, ellipticity");
+    for (const long n : sizes) {
+      const double radius = specimen.radius(n);
+      const std::vector<int> basis = specimen.basis(n, count);
+      for (const auto& kind : o.kinds) {
+        const coupling::RevMaterialParameters params =
+            apps::study_rev_parameters(kind.boundary, o.relaxation, quasi_static);
+        std::vector<ShearPath> paths(basis.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
+        for (std::size_t b = 0; b < basis.size(); ++b)
+          paths[b] = drive(source, basis[b], radius, params, p, final_shear,
+                           static_cast<int>(increments), quasi_static > 0 ? quasi_static : 1e-3);
+        for (std::size_t b = 0; b < paths.size(); ++b)
+          for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
+            csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
+                << paths[b].gamma[i] << ',' << paths[b].eps_v[i] << ',' << paths[b].tau_ratio[i]
+                << ',' << paths[b].normal_ratio[i].first << ',' << paths[b].normal_ratio[i].second
+                << ',' << paths[b].ellipticity[i] << ',' << final_shear << '\n';
+        double seconds = 0;
+        long evaluations = 0, failed = 0;
+        std::string first_failure;
+        for (std::size_t i = 0; i < paths.size(); ++i) {
+          seconds += paths[i].seconds;
+          evaluations += paths[i].evaluations;
+          if (paths[i].failed) {
+            std::cerr << "  point " << i << " (grain " << basis[i] << "): " << paths[i].failure
+                      << '\n';
+            ++failed;
+            if (first_failure.empty())
+              first_failure = paths[i].failure;
+          }
+        }
+        // The means over the points alive at each increment.
+        std::vector<double> gamma, ev, tau;
+        double first_loss = -1, half_loss = -1;
+        for (long i = 0; i <= increments; ++i) {
+          double e = 0, t = 0;
+          int alive = 0, lost = 0;
+          for (const auto& path : paths)
+            if (static_cast<long>(path.gamma.size()) > i) {
+              e += path.eps_v[i];
+              t += path.tau_ratio[i];
+              lost += path.ellipticity[i] <= 0;
+              ++alive;
+            }
+          if (alive == 0)
+            break;
+          const double g = final_shear * static_cast<double>(i) / increments;
+          gamma.push_back(g);
+          ev.push_back(e / alive);
+          tau.push_back(t / alive);
+          if (lost > 0 && first_loss < 0)
+            first_loss = g;
+          if (2 * lost >= alive && half_loss < 0)
+            half_loss = g;
+        }
+        const std::string name = std::string(kind.label) + " REV_" + std::to_string(n);
+        if (gamma.size() < 2) {
+          std::printf("%-10s no increment held (%s)\n", name.c_str(), first_failure.c_str());
+          continue;
+        }
+        std::size_t peak = 0;
+        for (std::size_t i = 0; i < tau.size(); ++i)
+          if (tau[i] > tau[peak])
+            peak = i;
+        const std::size_t tenth = std::max<std::size_t>(1, gamma.size() / 10);
+        const std::size_t from = gamma.size() - 1 - tenth;
+        const double dilatancy = (ev.back() - ev[from]) / (gamma.back() - gamma[from]);
+        std::ostringstream extra;
+        extra.precision(3);
+        extra << basis.size() << " points, " << failed << " failed, "
+              << 1e3 * seconds / std::max(1L, evaluations)
+              << " ms/evaluation; not elliptic: the first at " << percent(first_loss)
+              << ", half at " << percent(half_loss);
+        if (!first_failure.empty())
+          extra << " (first: " << first_failure << ")";
+        std::printf("%-10s %8.3f %8.3f %8.3f %8.2f %8.2f %9.3f  %s\n", name.c_str(), tau[peak],
+                    gamma[peak], tau.back(), 100 * ev[peak], 100 * ev.back(), dilatancy,
+                    extra.str().c_str());
+        std::fflush(stdout);
+      }
+    }
+    std::printf("Written: %s\n", o.output.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
