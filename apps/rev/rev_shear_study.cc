@@ -3,7 +3,7 @@
 //
 //   rev_shear_study [--input DIR] [--sizes 5,9] [--constraints P] [--count K] [--final G]
 //                   [--increments N] [--relaxation continuation|descent] [--quasi-static TOL]
-//                   [--output FILE] [--threads T]
+//                   [--output FILE] [--threads T] [--flow F]
 //
 // DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm and its
 // consolidated state snapshots/snapshot_0000.bin. For each size n, about K (default 12) basis
@@ -11,18 +11,20 @@
 // Each is driven in N (default 100) equal increments of the shear gamma12 = gamma21 = gamma / 2
 // to gamma = G (default 0.5), with gamma11 and gamma22 adjusted in every increment (Newton on the
 // REV's own tangent) until <T>11 = <T>22 = -p (to the quasi-static tolerance times p, or 1e-3 p
-// without it): the homogeneous simple shear of a layer under
-// the confining pressure, its grains' mean rotation that of the continuum (kappa = 0). This is
-// the test that takes a granular material to its critical state: the shear stress ratio
-// tau / p, tau = (<T>12 + <T>21) / 2, and the volume change eps_v = gamma11 + gamma22 level
-// off. (The REV's skew stress is not held: under P its grains' mean rotation is free, and a
-// skew strain moves the REV rigidly.) Writes FILE (default
-// DIR/../rev_shear.csv): one row per size, constraint, point and increment held, with the
-// path's final shear G (a point whose last row is below it was lost there). Prints per size and
-// constraint: the peak tau / p and its shear, tau / p and eps_v at the end, the dilatancy d eps_v /
-// d gamma over the last tenth of the path, where the first point and half of them lose ellipticity,
-// failed points and the cost per evaluation, and per point where it lost -p (its shear and eps_v
-// there).
+// without it; an REV whose answer jumps between states as the control moves it is held at the
+// best of them if that is within five times the tolerance): the homogeneous simple shear of a layer
+// under the confining pressure, its grains' mean rotation that of the continuum (kappa = 0). This
+// is the test that takes a granular material to its critical state: the shear stress ratio tau / p,
+// tau = (<T>12 + <T>21) / 2, and the volume change eps_v = gamma11 + gamma22 level off. (The REV's
+// skew stress is not held: under P its grains' mean rotation is free, and a skew strain moves the
+// REV rigidly.) Writes FILE (default DIR/../rev_shear.csv): one row per size, constraint, point and
+// increment held, with the path's final shear G (a point whose last row is below it was lost
+// there). Prints per size and constraint: the peak tau / p and its shear, tau / p and eps_v at the
+// end, the dilatancy d eps_v / d gamma over the last tenth of the path, where the first point and
+// half of them lose ellipticity, failed points and the cost per evaluation, and per point where it
+// lost -p (its shear and eps_v there). With --flow F an REV without an acceptable static state
+// answers by F descent evaluations from the predictor, as in fe2_biaxial (Flow iterations;
+// docs/method.md 6.4); the table marks those increments (flowing = 1).
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
@@ -49,6 +51,8 @@ using namespace cosmic;
 struct ShearPath {
   std::vector<double> gamma, eps_v, tau_ratio, ellipticity;
   std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
+  std::vector<bool> flowing; ///< the answer was the bounded flow (--flow), not an equilibrium
+  long loosely_held = 0;     ///< increments held within 5 tolerances only (the REV jumps)
   bool failed = false;
   std::string failure;
   double seconds = 0;
@@ -81,19 +85,30 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       x += last_change; // the last increment's change of the unknowns: the predictor
       const coupling::RevMaterialResponse* r = nullptr;
       bool held = false;
-      double worst = 0;
-      for (int it = 0; it < 30 && !held; ++it) {
-        r = &point.evaluate(shear_kinematics(g, x), true);
+      double worst = 0, best_worst = std::numeric_limits<double>::infinity();
+      Eigen::Vector2d best = x;
+      // The REV at x: false if it has no answer there.
+      const auto answer = [&](const Eigen::Vector2d& at) {
+        r = &point.evaluate(shear_kinematics(g, at), true);
         ++out.evaluations;
-        if (!r->converged)
+        if (!r->converged && !r->flowing)
           throw std::runtime_error("no equilibrium at gamma = " + std::to_string(g) +
                                    " (residual " + std::to_string(r->newton_residual) + ")");
         const Eigen::Matrix2d& T = r->average.stress;
-        const Eigen::Vector2d miss(T(0, 0) + pressure, T(1, 1) + pressure);
-        worst = miss.cwiseAbs().maxCoeff();
+        worst = std::max(std::abs(T(0, 0) + pressure), std::abs(T(1, 1) + pressure));
+        return worst;
+      };
+      for (int it = 0; it < 30 && !held; ++it) {
+        answer(x);
+        if (worst < best_worst) {
+          best_worst = worst;
+          best = x;
+        }
         held = worst < tolerance * pressure;
         if (held)
           break;
+        const Eigen::Matrix2d& T = r->average.stress;
+        const Eigen::Vector2d miss(T(0, 0) + pressure, T(1, 1) + pressure);
         // d(miss) / d(gamma11, gamma22): rows and columns 11 and 22 of the tangent (component
         // order 11, 12, 21, 22).
         const Eigen::Matrix<double, 6, 6>& C = r->tangent;
@@ -109,6 +124,15 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
           dx *= 0.01 / largest;
         x += dx;
       }
+      // An REV that jumps between two states as the control moves it (a rearrangement between
+      // nearby strains: the control then cycles) is held at the best of them if that is within
+      // five times the tolerance, and counted.
+      if (!held && best_worst < 5 * tolerance * pressure &&
+          answer(best) < 5 * tolerance * pressure) {
+        x = best;
+        held = true;
+        ++out.loosely_held;
+      }
       if (!held) {
         std::ostringstream m;
         m << "-p not held at gamma = " << g << " (off by " << 100 * worst / pressure
@@ -120,6 +144,7 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       out.eps_v.push_back(x(0) + x(1));
       out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
       out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
+      out.flowing.push_back(r->flowing);
       out.ellipticity.push_back(coupling::ellipticity(r->tangent.topLeftCorner<4, 4>()).indicator);
       point.commit();
       last_change = x - start;
@@ -152,8 +177,13 @@ int main(int argc, char** argv) {
   o.quasi = "1e-2";
   o.final_text = "0.5";
   double final_shear = 0.5;
+  long flow = 0;
   apps::Options options("rev_shear_study");
   o.add_to(options, "final shear gamma12 + gamma21, in (0, 2]", "G", "rev_shear.csv");
+  options.integer("--flow", &flow, 0,
+                  "descent evaluations of the bounded flow that answers an REV without an "
+                  "acceptable static state (fe2_biaxial's Flow iterations; 0: off, the point "
+                  "is lost there)");
   try {
     if (!o.parse(options, argc, argv, 2, true, "a shear"))
       return 0;
@@ -175,7 +205,7 @@ int main(int argc, char** argv) {
     if (!csv)
       throw std::runtime_error("cannot write " + o.output);
     csv << "size,constraint,point,grain,increment,gamma,eps_v,tau_over_p,T11_over_p,T22_over_p,"
-           "ellipticity,final\n";
+           "ellipticity,flowing,final\n";
     std::printf("Simple shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld "
                 "increments; means over the points\n",
                 -p / 1e3, final_shear, increments);
@@ -185,8 +215,9 @@ int main(int argc, char** argv) {
       const double radius = specimen.radius(n);
       const std::vector<int> basis = specimen.basis(n, count);
       for (const auto& kind : o.kinds) {
-        const coupling::RevMaterialParameters params =
+        coupling::RevMaterialParameters params =
             apps::study_rev_parameters(kind.boundary, o.relaxation, quasi_static);
+        params.flow_iterations = static_cast<int>(flow);
         std::vector<ShearPath> paths(basis.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)
@@ -197,13 +228,15 @@ int main(int argc, char** argv) {
             csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
                 << paths[b].gamma[i] << ',' << paths[b].eps_v[i] << ',' << paths[b].tau_ratio[i]
                 << ',' << paths[b].normal_ratio[i].first << ',' << paths[b].normal_ratio[i].second
-                << ',' << paths[b].ellipticity[i] << ',' << final_shear << '\n';
+                << ',' << paths[b].ellipticity[i] << ',' << int(paths[b].flowing[i]) << ','
+                << final_shear << '\n';
         double seconds = 0;
-        long evaluations = 0, failed = 0;
+        long evaluations = 0, failed = 0, loose = 0;
         std::string first_failure;
         for (std::size_t i = 0; i < paths.size(); ++i) {
           seconds += paths[i].seconds;
           evaluations += paths[i].evaluations;
+          loose += paths[i].loosely_held;
           if (paths[i].failed) {
             std::cerr << "  point " << i << " (grain " << basis[i] << "): " << paths[i].failure
                       << '\n';
@@ -250,7 +283,8 @@ int main(int argc, char** argv) {
         const double dilatancy = (ev.back() - ev[from]) / (gamma.back() - gamma[from]);
         std::ostringstream extra;
         extra.precision(3);
-        extra << basis.size() << " points, " << failed << " failed, "
+        extra << basis.size() << " points, " << failed << " failed, " << loose
+              << " increments held within 5 tolerances, "
               << 1e3 * seconds / std::max(1L, evaluations)
               << " ms/evaluation; not elliptic: the first at " << percent(first_loss)
               << ", half at " << percent(half_loss);

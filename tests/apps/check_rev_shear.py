@@ -3,7 +3,8 @@
 
 Usage: check_rev_shear.py TABLE TOLERANCE
 
-- Every row holds <T>11 = <T>22 = -p to TOLERANCE (the stress control works).
+- Every row holds <T>11 = <T>22 = -p to TOLERANCE (the stress control works; it accepts an
+  REV that jumps between states within five times its own tolerance).
 - The first increment raises the shear stress of every point held there: a positive shear
   strain meets a positive shear stiffness (the sign convention of gamma12, gamma21 and T12, T21).
 - Every point held to at least three increments has dilated from the first to its last: the
