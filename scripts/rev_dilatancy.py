@@ -4,12 +4,15 @@
 Usage: rev_dilatancy.py [-o PNG] [--dem LOCAL_CSV[=LABEL] ...] SHEAR_CSV ...
 
 SHEAR_CSV is a rev_shear_study table (one row per size, constraint, point and increment held:
-simple shear at constant normal stress p); LOCAL_CSV a dem_local_strain table (eps_v and shear
-of every grain's neighbourhood between the consolidated state and a snapshot). Draws, per REV
-size and constraint, the mean eps_v over the points still held and the points' ends (where
-they lose -p or their equilibrium), and the DEM neighbourhoods' mean eps_v in bins of the
-shear. Prints the table of both at shears 0.05, 0.1, 0.15, 0.2, 0.3 and 0.5, and per REV size
-the median shear and eps_v at which its points are lost.
+shear gamma12 = gamma21 = gamma / 2 at constant normal stress p); LOCAL_CSV a dem_local_strain
+table (eps_v and shear of every grain's neighbourhood between the consolidated state and a
+snapshot). Draws, per REV size and constraint, the mean eps_v over the points still held and
+the points' ends (where they are lost), and the DEM neighbourhoods' mean eps_v in bins of the
+shear. Prints the table of both at shears 0.05, 0.1, 0.15, 0.2, 0.3 and 0.5: for the REVs the
+mean over the points held at that shear (their count in brackets), for the DEM the mean over
+the neighbourhoods within 0.025 of it (their count); per REV size the median shear and eps_v
+at which its points are lost. The REVs' shear is the invariant the DEM's side uses,
+2 sqrt(((gamma11 - gamma22) / 2)^2 + (gamma / 2)^2), from their adjusted normal strains.
 """
 
 import argparse
@@ -31,18 +34,22 @@ def read(path):
 
 
 def rev_curves(table):
-    """{(size, constraint): (gammas, mean eps_v, [(gamma_end, eps_v_end)], points, G)}."""
+    """{(size, constraint): (mean invariant shear and mean eps_v per increment, [(shear, eps_v,
+    gamma) at each point's end], points, G)}."""
     out = {}
     for key in sorted({(int(r["size"]), str(r["constraint"])) for r in table}):
         rows = table[(table["size"] == key[0]) & (table["constraint"] == key[1])]
+        shear = invariant_shear(rows)
         gammas = np.unique(rows["gamma"])
-        mean = np.array([rows["eps_v"][np.isclose(rows["gamma"], g)].mean() for g in gammas])
+        at = [np.isclose(rows["gamma"], g) for g in gammas]
+        mean_shear = np.array([shear[k].mean() for k in at])
+        mean = np.array([rows["eps_v"][k].mean() for k in at])
         ends = []
         for p in np.unique(rows["point"]):
-            mine = rows[rows["point"] == p]
-            last = np.argmax(mine["increment"])
-            ends.append((mine["gamma"][last], mine["eps_v"][last]))
-        out[key] = (gammas, mean, ends, len(ends), rows["final"].max())
+            mine = np.nonzero(rows["point"] == p)[0]
+            last = mine[np.argmax(rows["increment"][mine])]
+            ends.append((shear[last], rows["eps_v"][last], rows["gamma"][last]))
+        out[key] = (mean_shear, mean, ends, len(ends), rows["final"].max())
     return out
 
 
@@ -59,10 +66,36 @@ def dem_bins(table, width=0.05):
     return np.array(centres), np.array(means), np.array(counts)
 
 
-def at(x, y, value):
-    if len(x) == 0 or value < x.min() - 1e-12 or value > x.max() + 1e-12:
-        return float("nan")
-    return float(np.interp(value, x, y))
+def invariant_shear(rows):
+    """2 sqrt(((gamma11 - gamma22) / 2)^2 + (gamma / 2)^2), the DEM side's measure; gamma if the
+    table has no normal strains."""
+    if "gamma11" not in rows.dtype.names:
+        return rows["gamma"]
+    return 2 * np.sqrt((0.5 * (rows["gamma11"] - rows["gamma22"])) ** 2 + (0.5 * rows["gamma"]) ** 2)
+
+
+def rev_at(table, key, shear):
+    """Mean eps_v of the points whose path reaches the invariant `shear` (each interpolated in
+    its own path), and their count."""
+    rows = table[(table["size"] == key[0]) & (table["constraint"] == key[1])]
+    values = []
+    for p in np.unique(rows["point"]):
+        mine = rows[rows["point"] == p]
+        mine = mine[np.argsort(mine["increment"])]
+        g = invariant_shear(mine)
+        if g.max() >= shear:
+            values.append(np.interp(shear, np.maximum.accumulate(g), mine["eps_v"]))
+    return (float(np.mean(values)), len(values)) if values else (float("nan"), 0)
+
+
+def dem_at(table, shear, half=0.025):
+    """Mean eps_v of the neighbourhoods within `half` of `shear`, and their count."""
+    inside = np.abs(table["shear"] - shear) <= half
+    return (table["eps_v"][inside].mean(), int(inside.sum())) if inside.any() else (float("nan"), 0)
+
+
+def cell(value, count):
+    return f"{100 * value:6.2f} ({count:4d})" if count else f"{'':13s}"
 
 
 def main(argv):
@@ -72,29 +105,32 @@ def main(argv):
     ap.add_argument("-o", "--output", default="rev_dilatancy.png")
     args = ap.parse_args(argv)
 
-    curves = {}
+    curves, tables = {}, []
     for path in args.shear:
         if not os.path.isfile(path):
             sys.exit(f"rev_dilatancy.py: no table {path}")
-        curves.update(rev_curves(read(path)))
+        table = read(path)
+        tables.append(table)
+        curves.update(rev_curves(table))
     dems = []
     for spec in args.dem:
         path, _, label = spec.partition("=")
         if not os.path.isfile(path):
             sys.exit(f"rev_dilatancy.py: no table {path}")
-        dems.append((label or os.path.basename(path), dem_bins(read(path))))
+        table = read(path)
+        dems.append((label or os.path.basename(path), dem_bins(table), table))
 
-    header = "eps_v [%] at shear " + " ".join(f"{g:>6}" for g in SHEARS)
-    print(header)
-    for (size, kind), (g, ev, ends, n, _) in curves.items():
-        cells = " ".join(f"{100 * at(g, ev, s):6.2f}" for s in SHEARS)
-        print(f"{kind} REV_{size:<13d} {cells}")
-    for label, (c, ev, _) in dems:
-        cells = " ".join(f"{100 * at(c, ev, s):6.2f}" for s in SHEARS)
-        print(f"DEM {label:<14.14s} {cells}")
+    print("eps_v [%] (points) at shear " + " ".join(f"{g:>13}" for g in SHEARS))
+    for key in curves:
+        table = next(t for t in tables if ((t["size"] == key[0]) & (t["constraint"] == key[1])).any())
+        cells = " ".join(cell(*rev_at(table, key, g)) for g in SHEARS)
+        print(f"{key[1]} REV_{key[0]:<21d} {cells}")
+    for label, _, table in dems:
+        cells = " ".join(cell(*dem_at(table, g)) for g in SHEARS)
+        print(f"DEM {label:<22.22s} {cells}")
     print("points lost: median shear and eps_v there (of the points)")
     for (size, kind), (g, ev, ends, n, final) in curves.items():
-        lost = [e for e in ends if e[0] < final - 1e-12]
+        lost = [e for e in ends if e[2] < final - 1e-12]
         if lost:
             gl, el = np.median([e[0] for e in lost]), np.median([e[1] for e in lost])
             print(f"{kind} REV_{size}: {len(lost)} of {n} lost, median at shear {gl:.2f}, "
@@ -103,15 +139,15 @@ def main(argv):
             print(f"{kind} REV_{size}: none of {n} lost to shear {final:.2f}")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for (size, kind), (g, ev, ends, n, _) in curves.items():
+    for (size, kind), (g, ev, ends, n, final) in curves.items():
         line = ax.plot(g, 100 * ev, label=f"{kind} REV_{size} ({n} points), mean")[0]
-        ends = np.array(ends)
+        ends = np.array([e for e in ends if e[2] < final - 1e-12] or [(np.nan, np.nan, 0)])
         ax.plot(ends[:, 0], 100 * ends[:, 1], "x", color=line.get_color(), ms=5)
-    for label, (c, ev, _) in dems:
+    for label, (c, ev, _), _ in dems:
         ax.plot(c, 100 * ev, "o--", ms=3, label=f"DEM neighbourhoods, {label}")
-    ax.set_xlabel("shear γ")
+    ax.set_xlabel("shear 2√(((γ11 − γ22)/2)² + ((γ12 + γ21)/2)²)")
     ax.set_ylabel("ε_v [%]")
-    ax.set_title("Simple shear at constant p (REVs) and the DEM's neighbourhoods\n"
+    ax.set_title("REVs sheared at constant p, and the DEM's neighbourhoods\n"
                  "×: where a point loses −p or its equilibrium")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -1,5 +1,5 @@
-// rev_shear_study: REV material points in simple shear at constant normal stress, towards
-// their critical state (docs/fe2.md, "How far an REV dilates").
+// rev_shear_study: REV material points sheared at constant normal stress, towards their
+// critical state (docs/fe2.md, "How far an REV dilates").
 //
 //   rev_shear_study [--input DIR] [--sizes 5,9] [--constraints P] [--count K] [--final G]
 //                   [--increments N] [--relaxation continuation|descent] [--quasi-static TOL]
@@ -12,24 +12,29 @@
 // to gamma = G (default 0.5), with gamma11 and gamma22 adjusted in every increment (Newton on the
 // REV's own tangent) until <T>11 = <T>22 = -p (to the quasi-static tolerance times p, or 1e-3 p
 // without it; an REV whose answer jumps between states as the control moves it is held at the
-// best of them if that is within five times the tolerance): the homogeneous simple shear of a layer
-// under the confining pressure, its grains' mean rotation that of the continuum (kappa = 0). This
-// is the test that takes a granular material to its critical state: the shear stress ratio tau / p,
-// tau = (<T>12 + <T>21) / 2, and the volume change eps_v = gamma11 + gamma22 level off. (The REV's
-// skew stress is not held: under P its grains' mean rotation is free, and a skew strain moves the
-// REV rigidly.) Writes FILE (default DIR/../rev_shear.csv): one row per size, constraint, point and
-// increment held, with the path's final shear G (a point whose last row is below it was lost
-// there). Prints per size and constraint: the peak tau / p and its shear, tau / p and eps_v at the
-// end, the dilatancy d eps_v / d gamma over the last tenth of the path, where the first point and
-// half of them lose ellipticity, failed points and the cost per evaluation, and per point where it
-// lost -p (its shear and eps_v there). With --flow F an REV without an acceptable static state
-// answers by F descent evaluations from the predictor, as in fe2_biaxial (Flow iterations;
-// docs/method.md 6.4); the table marks those increments (flowing = 1).
+// best of them if that is within five times the tolerance, and marked loose): a homogeneous
+// shear under the confining pressure on both normals (both normal strains free, so not the
+// simple shear of a layer), the grains' mean rotation that of the continuum (kappa = 0). It
+// takes a granular material towards its critical state, where the shear stress ratio tau / p,
+// tau = (<T>12 + <T>21) / 2, and the volume change eps_v = gamma11 + gamma22 (from zero strain,
+// as FE2 asks it) level off. (The REV's skew stress is not held: under P its grains' mean
+// rotation is free, and a skew strain moves the REV rigidly.) A point is lost at the first
+// increment where the control cannot hold -p, or where the REV has no equilibrium at a trial
+// strain. Writes FILE (default DIR/../rev_shear.csv): one row per size, constraint, point and
+// increment held, with its strains, stresses, ellipticity indicator, whether the bounded flow
+// answered and whether it was held loosely, and the path's final shear G (a point whose last
+// row is below it was lost there). Prints per point where it was lost and why (stderr), and per
+// size and constraint: the median peak tau / p and its shear, eps_v at gamma = 0.1, 0.2 and 0.3
+// over the points held there (their count in brackets), the points lost with the median shear
+// and eps_v there, and the cost per evaluation. With --flow F an REV without an acceptable
+// static state answers by F descent evaluations from the predictor, as in fe2_biaxial (Flow
+// iterations; docs/method.md 6.4).
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cosmic/coupling/ellipticity.h>
@@ -52,7 +57,9 @@ struct ShearPath {
   std::vector<double> gamma, eps_v, tau_ratio, ellipticity;
   std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
   std::vector<bool> flowing; ///< the answer was the bounded flow (--flow), not an equilibrium
-  long loosely_held = 0;     ///< increments held within 5 tolerances only (the REV jumps)
+  std::vector<std::pair<double, double>> normal_strain; ///< gamma11, gamma22 as adjusted
+  std::vector<bool> loose; ///< held within 5 tolerances only (the REV jumps between states)
+  long loosely_held = 0;   ///< the count of those
   bool failed = false;
   std::string failure;
   double seconds = 0;
@@ -135,19 +142,23 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       }
       if (!held) {
         std::ostringstream m;
-        m << "-p not held at gamma = " << g << " (off by " << 100 * worst / pressure
-          << " % of p; eps_v was " << 100 * (start(0) + start(1)) << " %)";
+        m << "-p not held at gamma = " << g << " (the closest of its iterates off by "
+          << 100 * best_worst / pressure << " % of p; eps_v was " << 100 * (start(0) + start(1))
+          << " %)";
         throw std::runtime_error(m.str());
       }
       const Eigen::Matrix2d& T = r->average.stress;
       out.gamma.push_back(g);
+      out.normal_strain.emplace_back(x(0), x(1));
+      out.loose.push_back(best_worst >= tolerance * pressure);
       out.eps_v.push_back(x(0) + x(1));
       out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
       out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
       out.flowing.push_back(r->flowing);
       out.ellipticity.push_back(coupling::ellipticity(r->tangent.topLeftCorner<4, 4>()).indicator);
       point.commit();
-      last_change = x - start;
+      // The first increment's predictor is not the adjustment to -p at g = 0.
+      last_change = i == 0 ? Eigen::Vector2d::Zero() : Eigen::Vector2d(x - start);
     }
   } catch (const std::exception& e) {
     out.failed = true;
@@ -155,16 +166,6 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
-}
-
-std::string percent(double e) {
-  std::ostringstream o;
-  o.precision(3);
-  if (e < 0)
-    o << "not";
-  else
-    o << 100 * e << " %";
-  return o.str();
 }
 
 } // namespace
@@ -204,13 +205,10 @@ int main(int argc, char** argv) {
     std::ofstream csv(o.output);
     if (!csv)
       throw std::runtime_error("cannot write " + o.output);
-    csv << "size,constraint,point,grain,increment,gamma,eps_v,tau_over_p,T11_over_p,T22_over_p,"
-           "ellipticity,flowing,final\n";
-    std::printf("Simple shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld "
-                "increments; means over the points\n",
+    csv << "size,constraint,point,grain,increment,gamma,gamma11,gamma22,eps_v,tau_over_p,"
+           "T11_over_p,T22_over_p,ellipticity,flowing,loose,final\n";
+    std::printf("Shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld increments\n",
                 -p / 1e3, final_shear, increments);
-    std::printf("%-10s %8s %8s %8s %8s %8s %9s  %s\n", "", "peak t/p", "at gam", "end t/p",
-                "ev pk %", "ev end %", "dev/dgam", "points, cost, ellipticity");
     for (const long n : sizes) {
       const double radius = specimen.radius(n);
       const std::vector<int> basis = specimen.basis(n, count);
@@ -226,13 +224,14 @@ int main(int argc, char** argv) {
         for (std::size_t b = 0; b < paths.size(); ++b)
           for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
             csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
-                << paths[b].gamma[i] << ',' << paths[b].eps_v[i] << ',' << paths[b].tau_ratio[i]
-                << ',' << paths[b].normal_ratio[i].first << ',' << paths[b].normal_ratio[i].second
-                << ',' << paths[b].ellipticity[i] << ',' << int(paths[b].flowing[i]) << ','
-                << final_shear << '\n';
+                << paths[b].gamma[i] << ',' << paths[b].normal_strain[i].first << ','
+                << paths[b].normal_strain[i].second << ',' << paths[b].eps_v[i] << ','
+                << paths[b].tau_ratio[i] << ',' << paths[b].normal_ratio[i].first << ','
+                << paths[b].normal_ratio[i].second << ',' << paths[b].ellipticity[i] << ','
+                << int(paths[b].flowing[i]) << ',' << int(paths[b].loose[i]) << ',' << final_shear
+                << '\n';
         double seconds = 0;
-        long evaluations = 0, failed = 0, loose = 0;
-        std::string first_failure;
+        long evaluations = 0, loose = 0;
         for (std::size_t i = 0; i < paths.size(); ++i) {
           seconds += paths[i].seconds;
           evaluations += paths[i].evaluations;
@@ -240,59 +239,53 @@ int main(int argc, char** argv) {
           if (paths[i].failed) {
             std::cerr << "  point " << i << " (grain " << basis[i] << "): " << paths[i].failure
                       << '\n';
-            ++failed;
-            if (first_failure.empty())
-              first_failure = paths[i].failure;
           }
         }
-        // The means over the points alive at each increment.
-        std::vector<double> gamma, ev, tau;
-        double first_loss = -1, half_loss = -1;
-        for (long i = 0; i <= increments; ++i) {
-          double e = 0, t = 0;
-          int alive = 0, lost = 0;
-          for (const auto& path : paths)
-            if (static_cast<long>(path.gamma.size()) > i) {
-              e += path.eps_v[i];
-              t += path.tau_ratio[i];
-              lost += path.ellipticity[i] <= 0;
-              ++alive;
-            }
-          if (alive == 0)
-            break;
-          const double g = final_shear * static_cast<double>(i) / increments;
-          gamma.push_back(g);
-          ev.push_back(e / alive);
-          tau.push_back(t / alive);
-          if (lost > 0 && first_loss < 0)
-            first_loss = g;
-          if (2 * lost >= alive && half_loss < 0)
-            half_loss = g;
-        }
+        // Per point: its peak tau / p and the shear there, and where it was lost. At the
+        // shears of the table: eps_v over the points held there, and how many.
         const std::string name = std::string(kind.label) + " REV_" + std::to_string(n);
-        if (gamma.size() < 2) {
-          std::printf("%-10s no increment held (%s)\n", name.c_str(), first_failure.c_str());
-          continue;
+        std::vector<double> peak_tau, peak_gamma, lost_gamma, lost_ev;
+        for (const auto& path : paths) {
+          if (path.gamma.empty())
+            continue;
+          const auto k = std::max_element(path.tau_ratio.begin(), path.tau_ratio.end()) -
+                         path.tau_ratio.begin();
+          peak_tau.push_back(path.tau_ratio[k]);
+          peak_gamma.push_back(path.gamma[k]);
+          if (path.failed) {
+            lost_gamma.push_back(path.gamma.back());
+            lost_ev.push_back(path.eps_v.back());
+          }
         }
-        std::size_t peak = 0;
-        for (std::size_t i = 0; i < tau.size(); ++i)
-          if (tau[i] > tau[peak])
-            peak = i;
-        const std::size_t tenth = std::max<std::size_t>(1, gamma.size() / 10);
-        const std::size_t from = gamma.size() - 1 - tenth;
-        const double dilatancy = (ev.back() - ev[from]) / (gamma.back() - gamma[from]);
-        std::ostringstream extra;
-        extra.precision(3);
-        extra << basis.size() << " points, " << failed << " failed, " << loose
-              << " increments held within 5 tolerances, "
-              << 1e3 * seconds / std::max(1L, evaluations)
-              << " ms/evaluation; not elliptic: the first at " << percent(first_loss)
-              << ", half at " << percent(half_loss);
-        if (!first_failure.empty())
-          extra << " (first: " << first_failure << ")";
-        std::printf("%-10s %8.3f %8.3f %8.3f %8.2f %8.2f %9.3f  %s\n", name.c_str(), tau[peak],
-                    gamma[peak], tau.back(), 100 * ev[peak], 100 * ev.back(), dilatancy,
-                    extra.str().c_str());
+        const auto median = [](std::vector<double> v) {
+          if (v.empty())
+            return std::numeric_limits<double>::quiet_NaN();
+          std::sort(v.begin(), v.end());
+          return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+        };
+        std::ostringstream row;
+        row.precision(3);
+        row << name << ": " << basis.size() << " points; peak tau/p " << median(peak_tau)
+            << " at gamma " << median(peak_gamma) << " (medians); eps_v";
+        for (const double at : {0.1, 0.2, 0.3}) {
+          double e = 0;
+          int held = 0;
+          for (const auto& path : paths)
+            for (std::size_t i = 0; i < path.gamma.size(); ++i)
+              if (std::abs(path.gamma[i] - at) < 1e-9) {
+                e += path.eps_v[i];
+                ++held;
+              }
+          if (held > 0)
+            row << " " << 100 * e / held << " % at " << at << " (" << held << ")";
+        }
+        row << "; " << lost_gamma.size() << " lost";
+        if (!lost_gamma.empty())
+          row << " at a median gamma " << median(lost_gamma) << ", eps_v " << 100 * median(lost_ev)
+              << " %";
+        row << "; " << loose << " increments held within 5 tolerances; "
+            << 1e3 * seconds / std::max(1L, evaluations) << " ms/evaluation";
+        std::printf("%s\n", row.str().c_str());
         std::fflush(stdout);
       }
     }

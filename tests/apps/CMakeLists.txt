@@ -133,7 +133,7 @@ set_tests_properties(app.rev_tangent_check.tiny_run PROPERTIES FIXTURES_REQUIRED
 # stiffness is positive and the dense packing dilates (check_rev_shear.py).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME app.rev_shear_study.tiny_run
-         COMMAND bash -c "$0 --input $1 --sizes 3 --count 4 --final 0.05 --increments 5 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 5e-2"
+         COMMAND bash -c "$0 --input $1 --sizes 3 --count 4 --final 0.05 --increments 5 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 1e-2"
                  $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear.csv
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
 add_test(NAME app.rev_shear_study.refuses.bad_final

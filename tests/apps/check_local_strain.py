@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Checks dem_local_strain's summary of a run that has not localized: the neighbourhoods' mean
-displacement gradient is the walls' strain (a homogeneous deformation seen from inside).
+displacement gradient is the walls' strain to TOLERANCE (relative), a homogeneous deformation
+seen from inside (the interior neighbourhoods of a small specimen, fluctuations included).
 
 Usage: check_local_strain.py OUTPUT TOLERANCE   (OUTPUT: the app's printed summary)
 """

@@ -3,12 +3,13 @@
 
 Usage: check_rev_shear.py TABLE TOLERANCE
 
-- Every row holds <T>11 = <T>22 = -p to TOLERANCE (the stress control works; it accepts an
-  REV that jumps between states within five times its own tolerance).
+- Every row holds <T>11 = <T>22 = -p to TOLERANCE, or to five times it where the row is marked
+  loose (an REV that jumps between states), and most rows are not loose: the stress control
+  works.
 - The first increment raises the shear stress of every point held there: a positive shear
   strain meets a positive shear stiffness (the sign convention of gamma12, gamma21 and T12, T21).
-- Every point held to at least three increments has dilated from the first to its last: the
-  consolidated specimen is dense, and a dense packing dilates in shear.
+- Every point held to at least three increments has dilated from its first sheared increment
+  to its last: the consolidated specimen is dense, and a dense packing dilates in shear.
 """
 
 import csv
@@ -21,10 +22,15 @@ def main(path, tolerance):
     if not rows:
         sys.exit(f"{path}: no rows")
     failures = []
+    loose = 0
     for r in rows:
+        bound = tolerance * (5 if r["loose"] == "1" else 1)
+        loose += r["loose"] == "1"
         for c in ("T11_over_p", "T22_over_p"):
-            if abs(float(r[c]) + 1) > tolerance:
+            if abs(float(r[c]) + 1) > bound:
                 failures.append(f"point {r['point']} increment {r['increment']}: {c} = {r[c]}")
+    if loose > len(rows) // 4:
+        failures.append(f"{loose} of {len(rows)} rows held loosely only")
     paths = defaultdict(list)
     for r in rows:
         paths[(r["size"], r["constraint"], r["point"])].append(r)

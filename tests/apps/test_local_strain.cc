@@ -5,6 +5,7 @@
 #include "local_strain.h"
 
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 
 namespace {
@@ -43,7 +44,9 @@ TEST(LocalStrain, ARigidRotationHasNoVolumeChangeToFirstOrder) {
   const auto cur = moved(ref, [&](const micro::Vec2& x) {
     return micro::Vec2(c * x.x() - s * x.y(), s * x.x() + c * x.y());
   });
-  for (const auto& l : apps::local_strains(ref, cur, 2.4e-3)) {
+  const auto strains = apps::local_strains(ref, cur, 2.4e-3);
+  EXPECT_EQ(strains.size(), 16u * 26u);
+  for (const auto& l : strains) {
     EXPECT_NEAR(l.volumetric(), 2 * (c - 1), 1e-12); // -a^2: second order
     EXPECT_NEAR(l.shear(), 0, 1e-12);
     EXPECT_NEAR(l.H(1, 0) - l.H(0, 1), 2 * s, 1e-12); // the skew part is the rotation
