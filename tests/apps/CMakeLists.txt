@@ -146,5 +146,14 @@ add_test(NAME app.dem_local_strain.tiny_run
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_local_strain.py)
 add_test(NAME app.dem_local_strain.refuses.missing_run
          COMMAND ${expect} "no_such_run" 1 $<TARGET_FILE:dem_local_strain> --input ${work}/no_such_run)
-set_tests_properties(app.rev_shear_study.tiny_run app.dem_local_strain.tiny_run PROPERTIES
-                     FIXTURES_REQUIRED dem_tiny_run)
+# The REVs of the tiny run on the homogeneous biaxial path under D, P and T: compression
+# stiffens, the held confinement lets them widen, D is the stiff bound (check_rev_constraints.py).
+add_test(NAME app.rev_constraint_study.tiny_run
+         COMMAND bash -c "$0 --input $1 --sizes 3 --constraints D,P,T --count 4 --final 0.002 --increments 4 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2"
+                 $<TARGET_FILE:rev_constraint_study> ${work}/out_tiny ${work}/tiny_constraints.csv
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_constraints.py)
+add_test(NAME app.rev_constraint_study.refuses.bad_constraint
+         COMMAND ${expect} "--constraints lists D, P and/or T" 1
+                 $<TARGET_FILE:rev_constraint_study> --constraints P,X)
+set_tests_properties(app.rev_shear_study.tiny_run app.dem_local_strain.tiny_run
+                     app.rev_constraint_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run)
