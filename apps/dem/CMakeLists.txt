@@ -6,7 +6,7 @@ target_include_directories(cosmic_dem_run PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cosmic_dem_run PUBLIC cosmic::micro PRIVATE cosmic::warnings)
 # The strain neighbourhoods of grains of a run have undergone (snapshots only, no deal.II).
 add_executable(dem_local_strain dem_local_strain.cc)
-target_link_libraries(dem_local_strain PRIVATE cosmic::dem_run cosmic::app_cli cosmic::warnings)
+target_link_libraries(dem_local_strain PRIVATE cosmic::dem_run cosmic::coupling cosmic::app_cli cosmic::warnings)
 
 if(NOT COSMIC_WITH_DEALII)
   return()

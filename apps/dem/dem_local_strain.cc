@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cosmic/coupling/rev_set.h>
 #include <cosmic/micro/snapshot_io.h>
 #include <cstdio>
 #include <filesystem>
@@ -70,7 +71,7 @@ int main(int argc, char** argv) {
     const auto cur = micro::read_snapshot(snapshot_name(input, snapshot), ref.run_id);
     if (cur.grain_count() != ref.grain_count())
       throw std::runtime_error("the snapshots have different grain counts");
-    const double d = apps::mean_equal_area_diameter(ref),
+    const double d = coupling::mean_equal_area_diameter(ref),
                  radius = 0.5 * static_cast<double>(size) * d;
     const double h0 = ref.wall_position[3] - ref.wall_position[2];
     const double w0 = ref.wall_position[1] - ref.wall_position[0];

@@ -50,19 +50,4 @@ std::vector<LocalStrain> local_strains(const micro::ContactNetworkSnapshot& refe
   return out;
 }
 
-double mean_equal_area_diameter(const micro::ContactNetworkSnapshot& s) {
-  double sum = 0;
-  for (std::size_t g = 0; g < s.grain_count(); ++g) {
-    double a = 0;
-    const int b = s.vertex_offset[g], e = s.vertex_offset[g + 1];
-    for (int k = b; k < e; ++k) {
-      const micro::Vec2& p = s.vertices[k];
-      const micro::Vec2& q = s.vertices[k + 1 < e ? k + 1 : b];
-      a += p.x() * q.y() - q.x() * p.y();
-    }
-    sum += 2 * std::sqrt(std::abs(0.5 * a) / M_PI);
-  }
-  return s.grain_count() ? sum / static_cast<double>(s.grain_count()) : 0.0;
-}
-
 } // namespace cosmic::apps

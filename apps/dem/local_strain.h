@@ -30,7 +30,4 @@ struct LocalStrain {
 std::vector<LocalStrain> local_strains(const micro::ContactNetworkSnapshot& reference,
                                        const micro::ContactNetworkSnapshot& current, double radius);
 
-/// Mean equal-area diameter of the grains of `s` (shoelace areas of its polygons) [m].
-double mean_equal_area_diameter(const micro::ContactNetworkSnapshot& s);
-
 } // namespace cosmic::apps

@@ -179,26 +179,19 @@ void print_row(const char* name, const Summary& s, const std::string& extra) {
 } // namespace
 
 int main(int argc, char** argv) {
-  apps::PathStudyOptions o;
-  o.sizes = "5,9,19";
-  o.constraints = "D,P,T";
-  o.relaxation = "continuation";
-  o.quasi = "0";
-  o.final_text = "0.05";
-  double final_strain = 0.05;
+  apps::PathStudyOptions o("5,9,19", "D,P,T", "continuation", "0", "0.05");
   apps::Options options("rev_constraint_study");
   o.add_to(options, "final |eps22| of the path, in (0, 0.5)", "E", "rev_constraints.csv");
   try {
     if (!o.parse(options, argc, argv, 0.5, false, "a strain"))
       return 0;
-    final_strain = o.final_value;
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
   }
   const std::string& input = o.input;
   const long count = o.count, increments = o.increments, threads = o.threads;
-  const double quasi_static = o.quasi_static;
+  const double quasi_static = o.quasi_static, final_strain = o.final_value;
   try {
     const std::vector<long> sizes = apps::parse_rev_sizes(o.sizes);
     const apps::StudySpecimen specimen(input);

@@ -51,19 +51,20 @@ namespace {
 
 using namespace cosmic;
 
-/// One REV's path: per increment the shear, the volume change, tau / p, the normal stresses
+/// One REV's path: per increment the shear, the normal strains, tau / p, the normal stresses
 /// held and the ellipticity indicator of its tangent.
 struct ShearPath {
-  std::vector<double> gamma, eps_v, tau_ratio, ellipticity;
+  std::vector<double> gamma, tau_ratio, ellipticity;
   std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
   std::vector<bool> flowing; ///< the answer was the bounded flow (--flow), not an equilibrium
   std::vector<std::pair<double, double>> normal_strain; ///< gamma11, gamma22 as adjusted
   std::vector<bool> loose; ///< held within 5 tolerances only (the REV jumps between states)
-  long loosely_held = 0;   ///< the count of those
   bool failed = false;
   std::string failure;
   double seconds = 0;
   long evaluations = 0;
+
+  double eps_v(std::size_t i) const { return normal_strain[i].first + normal_strain[i].second; }
 };
 
 /// The REV's kinematics for the shear g and the adjusted normal strains x = (gamma11, gamma22).
@@ -76,7 +77,7 @@ coupling::CosseratKinematics shear_kinematics(double g, const Eigen::Vector2d& x
   return k;
 }
 
-/// One REV in simple shear under -p on both normals, held to `tolerance` p; stops at the first
+/// One REV sheared under -p on both normals, held to `tolerance` p; stops at the first
 /// increment without an equilibrium or whose stresses cannot be held.
 ShearPath drive(const micro::Sample& source, int basis, double radius,
                 const coupling::RevMaterialParameters& params, double pressure, double final_shear,
@@ -94,7 +95,7 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       bool held = false;
       double worst = 0, best_worst = std::numeric_limits<double>::infinity();
       Eigen::Vector2d best = x;
-      // The REV at x: false if it has no answer there.
+      // The REV at `at`: its larger miss of -p (also in `worst`); throws if it has no answer.
       const auto answer = [&](const Eigen::Vector2d& at) {
         r = &point.evaluate(shear_kinematics(g, at), true);
         ++out.evaluations;
@@ -138,7 +139,6 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
           answer(best) < 5 * tolerance * pressure) {
         x = best;
         held = true;
-        ++out.loosely_held;
       }
       if (!held) {
         std::ostringstream m;
@@ -151,7 +151,6 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       out.gamma.push_back(g);
       out.normal_strain.emplace_back(x(0), x(1));
       out.loose.push_back(best_worst >= tolerance * pressure);
-      out.eps_v.push_back(x(0) + x(1));
       out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
       out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
       out.flowing.push_back(r->flowing);
@@ -171,13 +170,7 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
 } // namespace
 
 int main(int argc, char** argv) {
-  apps::PathStudyOptions o;
-  o.sizes = "5,9";
-  o.constraints = "P";
-  o.relaxation = "descent";
-  o.quasi = "1e-2";
-  o.final_text = "0.5";
-  double final_shear = 0.5;
+  apps::PathStudyOptions o("5,9", "P", "descent", "1e-2", "0.5");
   long flow = 0;
   apps::Options options("rev_shear_study");
   o.add_to(options, "final shear gamma12 + gamma21, in (0, 2]", "G", "rev_shear.csv");
@@ -188,14 +181,13 @@ int main(int argc, char** argv) {
   try {
     if (!o.parse(options, argc, argv, 2, true, "a shear"))
       return 0;
-    final_shear = o.final_value;
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
   }
   const std::string& input = o.input;
   const long count = o.count, increments = o.increments, threads = o.threads;
-  const double quasi_static = o.quasi_static;
+  const double quasi_static = o.quasi_static, final_shear = o.final_value;
   try {
     const std::vector<long> sizes = apps::parse_rev_sizes(o.sizes);
     const apps::StudySpecimen specimen(input);
@@ -225,7 +217,7 @@ int main(int argc, char** argv) {
           for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
             csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
                 << paths[b].gamma[i] << ',' << paths[b].normal_strain[i].first << ','
-                << paths[b].normal_strain[i].second << ',' << paths[b].eps_v[i] << ','
+                << paths[b].normal_strain[i].second << ',' << paths[b].eps_v(i) << ','
                 << paths[b].tau_ratio[i] << ',' << paths[b].normal_ratio[i].first << ','
                 << paths[b].normal_ratio[i].second << ',' << paths[b].ellipticity[i] << ','
                 << int(paths[b].flowing[i]) << ',' << int(paths[b].loose[i]) << ',' << final_shear
@@ -235,7 +227,7 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < paths.size(); ++i) {
           seconds += paths[i].seconds;
           evaluations += paths[i].evaluations;
-          loose += paths[i].loosely_held;
+          loose += std::count(paths[i].loose.begin(), paths[i].loose.end(), true);
           if (paths[i].failed) {
             std::cerr << "  point " << i << " (grain " << basis[i] << "): " << paths[i].failure
                       << '\n';
@@ -254,7 +246,7 @@ int main(int argc, char** argv) {
           peak_gamma.push_back(path.gamma[k]);
           if (path.failed) {
             lost_gamma.push_back(path.gamma.back());
-            lost_ev.push_back(path.eps_v.back());
+            lost_ev.push_back(path.eps_v(path.gamma.size() - 1));
           }
         }
         const auto median = [](std::vector<double> v) {
@@ -273,7 +265,7 @@ int main(int argc, char** argv) {
           for (const auto& path : paths)
             for (std::size_t i = 0; i < path.gamma.size(); ++i)
               if (std::abs(path.gamma[i] - at) < 1e-9) {
-                e += path.eps_v[i];
+                e += path.eps_v(i);
                 ++held;
               }
           if (held > 0)

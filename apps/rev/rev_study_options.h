@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cosmic::apps {
@@ -83,6 +84,12 @@ inline double parse_fallback_options(const std::string& relaxation, const std::s
 /// The command line of a path study: the options every one has, with their defaults (the
 /// study's own in the constructor), and their values checked by parse().
 struct PathStudyOptions {
+  PathStudyOptions(std::string sizes_, std::string constraints_, std::string relaxation_,
+                   std::string quasi_, std::string final_)
+      : sizes(std::move(sizes_)), constraints(std::move(constraints_)),
+        relaxation(std::move(relaxation_)), quasi(std::move(quasi_)),
+        final_text(std::move(final_)) {}
+
   std::string input = "output/dem_biaxial", output, sizes, constraints, relaxation, quasi,
               final_text;
   long count = 12, increments = 100, threads = 2;

@@ -80,11 +80,4 @@ TEST(LocalStrain, RefusesMismatchedSnapshotsAndAZeroRadius) {
   EXPECT_THROW(apps::local_strains(ref, ref, 0.0), std::invalid_argument);
 }
 
-TEST(LocalStrain, MeanDiameterOfHexagons) {
-  // Regular hexagons of circumradius 0.55 mm: area (3 sqrt 3 / 2) R^2.
-  const auto ref = test::grid_snapshot(5, 5);
-  const double R = 0.55e-3, area = 1.5 * std::sqrt(3.0) * R * R;
-  EXPECT_NEAR(apps::mean_equal_area_diameter(ref), 2 * std::sqrt(area / M_PI), 1e-12);
-}
-
 } // namespace
