@@ -12,6 +12,7 @@ add_library(cosmic_coupling
   src/basis_particles.cc
   src/rev_output.cc
   src/ellipticity.cc
+  src/rev_flow.cc
 )
 add_library(cosmic::coupling ALIAS cosmic_coupling)
 target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,12 +1,13 @@
 #!/usr/bin/python3
 """How far REVs dilate in shear, against the DEM's own neighbourhoods: eps_v against the shear.
 
-Usage: rev_dilatancy.py [-o PNG] [--dem LOCAL_CSV[=LABEL] ...] SHEAR_CSV ...
+Usage: rev_dilatancy.py [-o PNG] [--dem LOCAL_CSV[=LABEL] ...] SHEAR_CSV[=LABEL] ...
 
 SHEAR_CSV is a rev_shear_study table (one row per size, constraint, point and increment held:
 shear gamma12 = gamma21 = gamma / 2 at constant normal stress p); LOCAL_CSV a dem_local_strain
 table (eps_v and shear of every grain's neighbourhood between the consolidated state and a
-snapshot). Draws, per REV size and constraint, the mean eps_v over the points still held and
+snapshot); a LABEL names the table's curves (e.g. "static", "flow"). Draws, per table, REV size
+and constraint, the mean eps_v over the points still held and
 the points' ends (where they are lost), and the DEM neighbourhoods' mean eps_v in bins of the
 shear. Prints the table of both at shears 0.05, 0.1, 0.15, 0.2, 0.3 and 0.5: for the REVs the
 mean over the points held at that shear (their count in brackets), for the DEM the mean over
@@ -33,24 +34,26 @@ def read(path):
     return np.atleast_1d(d)
 
 
-def rev_curves(table):
-    """{(size, constraint): (mean invariant shear and mean eps_v per increment, [(shear, eps_v,
-    gamma) at each point's end], points, G)}."""
-    out = {}
-    for key in sorted({(int(r["size"]), str(r["constraint"])) for r in table}):
-        rows = table[(table["size"] == key[0]) & (table["constraint"] == key[1])]
-        shear = invariant_shear(rows)
-        gammas = np.unique(rows["gamma"])
-        at = [np.isclose(rows["gamma"], g) for g in gammas]
-        mean_shear = np.array([shear[k].mean() for k in at])
-        mean = np.array([rows["eps_v"][k].mean() for k in at])
-        ends = []
-        for p in np.unique(rows["point"]):
-            mine = np.nonzero(rows["point"] == p)[0]
-            last = mine[np.argmax(rows["increment"][mine])]
-            ends.append((shear[last], rows["eps_v"][last], rows["gamma"][last]))
-        out[key] = (mean_shear, mean, ends, len(ends), rows["final"].max())
-    return out
+def rev_groups(table):
+    """{(size, constraint): rows} of a rev_shear_study table."""
+    return {key: table[(table["size"] == key[0]) & (table["constraint"] == key[1])]
+            for key in sorted({(int(r["size"]), str(r["constraint"])) for r in table})}
+
+
+def rev_curve(rows):
+    """The mean invariant shear and mean eps_v per increment, [(shear, eps_v, gamma) at each
+    point's end], the points and G of one size and constraint."""
+    shear = invariant_shear(rows)
+    gammas = np.unique(rows["gamma"])
+    at = [np.isclose(rows["gamma"], g) for g in gammas]
+    mean_shear = np.array([shear[k].mean() for k in at])
+    mean = np.array([rows["eps_v"][k].mean() for k in at])
+    ends = []
+    for p in np.unique(rows["point"]):
+        mine = np.nonzero(rows["point"] == p)[0]
+        last = mine[np.argmax(rows["increment"][mine])]
+        ends.append((shear[last], rows["eps_v"][last], rows["gamma"][last]))
+    return mean_shear, mean, ends, len(ends), rows["final"].max()
 
 
 def dem_bins(table, width=0.05):
@@ -74,10 +77,9 @@ def invariant_shear(rows):
     return 2 * np.sqrt((0.5 * (rows["gamma11"] - rows["gamma22"])) ** 2 + (0.5 * rows["gamma"]) ** 2)
 
 
-def rev_at(table, key, shear):
+def rev_at(rows, shear):
     """Mean eps_v of the points whose path reaches the invariant `shear` (each interpolated in
     its own path), and their count."""
-    rows = table[(table["size"] == key[0]) & (table["constraint"] == key[1])]
     values = []
     for p in np.unique(rows["point"]):
         mine = rows[rows["point"] == p]
@@ -105,13 +107,13 @@ def main(argv):
     ap.add_argument("-o", "--output", default="rev_dilatancy.png")
     args = ap.parse_args(argv)
 
-    curves, tables = {}, []
-    for path in args.shear:
+    curves = {}  # (label, size, constraint) -> (rows, curve)
+    for spec in args.shear:
+        path, _, label = spec.partition("=")
         if not os.path.isfile(path):
             sys.exit(f"rev_dilatancy.py: no table {path}")
-        table = read(path)
-        tables.append(table)
-        curves.update(rev_curves(table))
+        for (size, kind), rows in rev_groups(read(path)).items():
+            curves[(label, size, kind)] = (rows, rev_curve(rows))
     dems = []
     for spec in args.dem:
         path, _, label = spec.partition("=")
@@ -120,27 +122,29 @@ def main(argv):
         table = read(path)
         dems.append((label or os.path.basename(path), dem_bins(table), table))
 
+    def name(label, size, kind):
+        return f"{kind} REV_{size}" + (f", {label}" if label else "")
+
     print("eps_v [%] (points) at shear " + " ".join(f"{g:>13}" for g in SHEARS))
-    for key in curves:
-        table = next(t for t in tables if ((t["size"] == key[0]) & (t["constraint"] == key[1])).any())
-        cells = " ".join(cell(*rev_at(table, key, g)) for g in SHEARS)
-        print(f"{key[1]} REV_{key[0]:<21d} {cells}")
+    for key, (rows, _) in curves.items():
+        cells = " ".join(cell(*rev_at(rows, g)) for g in SHEARS)
+        print(f"{name(*key):<28.28s} {cells}")
     for label, _, table in dems:
         cells = " ".join(cell(*dem_at(table, g)) for g in SHEARS)
-        print(f"DEM {label:<22.22s} {cells}")
+        print(f"DEM {label:<24.24s} {cells}")
     print("points lost: median shear and eps_v there (of the points)")
-    for (size, kind), (g, ev, ends, n, final) in curves.items():
+    for key, (_, (g, ev, ends, n, final)) in curves.items():
         lost = [e for e in ends if e[2] < final - 1e-12]
         if lost:
             gl, el = np.median([e[0] for e in lost]), np.median([e[1] for e in lost])
-            print(f"{kind} REV_{size}: {len(lost)} of {n} lost, median at shear {gl:.2f}, "
+            print(f"{name(*key)}: {len(lost)} of {n} lost, median at shear {gl:.2f}, "
                   f"eps_v {100 * el:.1f} %")
         else:
-            print(f"{kind} REV_{size}: none of {n} lost to shear {final:.2f}")
+            print(f"{name(*key)}: none of {n} lost to shear {final:.2f}")
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for (size, kind), (g, ev, ends, n, final) in curves.items():
-        line = ax.plot(g, 100 * ev, label=f"{kind} REV_{size} ({n} points), mean")[0]
+    for key, (_, (g, ev, ends, n, final)) in curves.items():
+        line = ax.plot(g, 100 * ev, label=f"{name(*key)} ({n} points), mean")[0]
         ends = np.array([e for e in ends if e[2] < final - 1e-12] or [(np.nan, np.nan, 0)])
         ax.plot(ends[:, 0], 100 * ends[:, 1], "x", color=line.get_color(), ms=5)
     for label, (c, ev, _), _ in dems:
@@ -148,7 +152,7 @@ def main(argv):
     ax.set_xlabel("shear 2√(((γ11 − γ22)/2)² + ((γ12 + γ21)/2)²)")
     ax.set_ylabel("ε_v [%]")
     ax.set_title("REVs sheared at constant p, and the DEM's neighbourhoods\n"
-                 "×: where a point loses −p or its equilibrium")
+                 "×: where a point loses −p, its equilibrium or its frame")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

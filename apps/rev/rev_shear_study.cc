@@ -3,7 +3,7 @@
 //
 //   rev_shear_study [--input DIR] [--sizes 5,9] [--constraints P] [--count K] [--final G]
 //                   [--increments N] [--relaxation continuation|descent] [--quasi-static TOL]
-//                   [--output FILE] [--threads T] [--flow F]
+//                   [--output FILE] [--threads T] [--flow F] [--dynamic I]
 //
 // DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm and its
 // consolidated state snapshots/snapshot_0000.bin. For each size n, about K (default 12) basis
@@ -29,6 +29,16 @@
 // and eps_v there, and the cost per evaluation. With --flow F an REV without an acceptable
 // static state answers by F descent evaluations from the predictor, as in fe2_biaxial (Flow
 // iterations; docs/method.md 6.4).
+//
+// With --dynamic I each REV is sheared as a DEM instead (coupling::RevFlow, docs/method.md 6.6):
+// the same grains under the same constraint, gamma12 = gamma21 at the rate of the inertial
+// number I (I = rate d sqrt(rho / p), as dem_biaxial's), gamma11 and gamma22 moved by the
+// specimen's side-wall servo (gain 0.02, integral time 200 steps) with the REV's own normal
+// stiffness at zero strain. Increment 0 holds the shear at zero while the servo takes the
+// stresses to -p; each row has the stresses averaged over its increment and the strains at its
+// end. A point is lost where an interior grain leaves the REV's frame, where the mean stress
+// of an increment misses -p by more than five tolerances (the REV no longer carries the
+// confinement), or where the DEM blows up.
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
@@ -38,6 +48,7 @@
 #include <chrono>
 #include <cmath>
 #include <cosmic/coupling/ellipticity.h>
+#include <cosmic/coupling/rev_flow.h>
 #include <cosmic/coupling/rev_material_point.h>
 #include <cstdio>
 #include <filesystem>
@@ -167,20 +178,119 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
   return out;
 }
 
+/// The servo of the flowing REV's normal strains: the specimen's side-wall servo (walls.h) with
+/// the REV's own stiffness, per normal: rate = gain e / (C dt) + integral, e = -(<T>ii + p).
+struct FlowServo {
+  double gain = 0.02, integral_steps = 200;
+};
+
+/// One REV sheared as a DEM (coupling::RevFlow) at the inertial number `inertial`, gamma12 =
+/// gamma21 at a constant rate, gamma11 and gamma22 servo-controlled to <T>11 = <T>22 = -p; one
+/// row per increment with the stresses averaged over it and the strains at its end.
+ShearPath drive_flow(const micro::Sample& source, int basis, double radius,
+                     const coupling::RevMaterialParameters& params, double pressure,
+                     double final_shear, int increments, double inertial, double tolerance,
+                     const FlowServo& servo) {
+  ShearPath out;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    coupling::RevMaterialPoint point(source, basis, radius, params);
+    // The servo's stiffness: d<T>11/dgamma11 and d<T>22/dgamma22 of the consolidated state.
+    const Eigen::Matrix<double, 6, 6> C = point.evaluate({}, true).tangent;
+    point.revert();
+    if (!(C(0, 0) > 0 && C(3, 3) > 0))
+      throw std::runtime_error("no positive normal stiffness at zero strain for the servo");
+    coupling::RevFlow flow(point);
+    const double dt = flow.time_step();
+    const double density = source.mass(basis) / source.area(basis);
+    const double nominal = inertial / (point.mean_diameter() * std::sqrt(density / pressure));
+    const long steps = std::max(1L, std::lround(final_shear / increments / (nominal * dt)));
+    const double rate = final_shear / increments / (steps * dt); // whole steps per increment
+    const double v_max = 10 * rate;
+    Eigen::Vector2d integral = Eigen::Vector2d::Zero();
+    const auto record = [&](const Eigen::Matrix2d& T) {
+      const Eigen::Matrix2d& g = flow.kinematics().strain;
+      out.gamma.push_back(g(0, 1) + g(1, 0));
+      out.normal_strain.emplace_back(g(0, 0), g(1, 1));
+      out.loose.push_back(false);
+      out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
+      out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
+      out.flowing.push_back(true);
+      out.ellipticity.push_back(std::numeric_limits<double>::quiet_NaN());
+    };
+    // Increment 0 holds the shear at zero while the servo takes the normal stresses to -p.
+    for (int i = 0; i <= increments; ++i) {
+      const double shear_rate = i == 0 ? 0.0 : rate;
+      Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+      for (long s = 0; s < steps; ++s) {
+        const Eigen::Matrix2d T = flow.average().stress;
+        Eigen::Matrix2d r;
+        for (int c = 0; c < 2; ++c) {
+          const double v_p = servo.gain * -(T(c, c) + pressure) / (C(3 * c, 3 * c) * dt);
+          if (servo.integral_steps > 0)
+            integral(c) = std::clamp(integral(c) + v_p / servo.integral_steps, -v_max, v_max);
+          r(c, c) = std::clamp(v_p + integral(c), -v_max, v_max);
+        }
+        r(0, 1) = r(1, 0) = 0.5 * shear_rate;
+        flow.set_rate(r);
+        flow.step();
+        sum += flow.average().stress;
+      }
+      out.evaluations += steps;
+      const Eigen::Matrix2d mean = sum / steps;
+      const Eigen::Matrix2d& g = flow.kinematics().strain;
+      std::ostringstream m;
+      if (const int n = flow.grains_outside_frame(); n > 0)
+        m << n << " grain(s) left the REV's frame at gamma = " << g(0, 1) + g(1, 0);
+      // The REV no longer carries the confinement: over an increment the servo misses -p by
+      // more than five tolerances (as the static path's loose bound).
+      const double miss =
+          std::max(std::abs(mean(0, 0) + pressure), std::abs(mean(1, 1) + pressure));
+      if (m.str().empty() && i > 0 && miss > 5 * tolerance * pressure)
+        m << "-p not held at gamma = " << g(0, 1) + g(1, 0) << " (the increment's mean off by "
+          << 100 * miss / pressure << " % of p)";
+      if (!m.str().empty()) {
+        if (!out.gamma.empty())
+          m << "; eps_v was " << 100 * out.eps_v(out.gamma.size() - 1) << " %";
+        throw std::runtime_error(m.str());
+      }
+      record(mean);
+    }
+  } catch (const std::exception& e) {
+    out.failed = true;
+    out.failure = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
   apps::PathStudyOptions o("5,9", "P", "descent", "1e-2", "0.5");
   long flow = 0;
+  std::string dynamic = "0";
   apps::Options options("rev_shear_study");
   o.add_to(options, "final shear gamma12 + gamma21, in (0, 2]", "G", "rev_shear.csv");
   options.integer("--flow", &flow, 0,
                   "descent evaluations of the bounded flow that answers an REV without an "
                   "acceptable static state (fe2_biaxial's Flow iterations; 0: off, the point "
                   "is lost there)");
+  options.text("--dynamic", &dynamic,
+               "shear the REVs as a DEM at this inertial number of the shear rate, with the "
+               "normal strains servo-controlled to -p (0: the static path)",
+               "I");
+  double inertial = 0;
   try {
     if (!o.parse(options, argc, argv, 2, true, "a shear"))
       return 0;
+    const auto i = apps::parse_number(dynamic);
+    if (!i || !(*i >= 0 && *i <= 0.1))
+      throw apps::UsageError("--dynamic needs an inertial number in [0, 0.1], got '" + dynamic +
+                             "'");
+    inertial = *i;
+    if (inertial > 0 && flow > 0)
+      throw apps::UsageError("--dynamic and --flow exclude each other");
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
@@ -199,8 +309,9 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot write " + o.output);
     csv << "size,constraint,point,grain,increment,gamma,gamma11,gamma22,eps_v,tau_over_p,"
            "T11_over_p,T22_over_p,ellipticity,flowing,loose,final\n";
-    std::printf("Shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld increments\n",
-                -p / 1e3, final_shear, increments);
+    std::printf("Shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld increments%s\n",
+                -p / 1e3, final_shear, increments,
+                inertial > 0 ? (", as a DEM at the inertial number " + dynamic).c_str() : "");
     for (const long n : sizes) {
       const double radius = specimen.radius(n);
       const std::vector<int> basis = specimen.basis(n, count);
@@ -211,8 +322,12 @@ int main(int argc, char** argv) {
         std::vector<ShearPath> paths(basis.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)
-          paths[b] = drive(source, basis[b], radius, params, p, final_shear,
-                           static_cast<int>(increments), quasi_static > 0 ? quasi_static : 1e-3);
+          paths[b] = inertial > 0 ? drive_flow(source, basis[b], radius, params, p, final_shear,
+                                               static_cast<int>(increments), inertial,
+                                               quasi_static > 0 ? quasi_static : 1e-3, FlowServo{})
+                                  : drive(source, basis[b], radius, params, p, final_shear,
+                                          static_cast<int>(increments),
+                                          quasi_static > 0 ? quasi_static : 1e-3);
         for (std::size_t b = 0; b < paths.size(); ++b)
           for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
             csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
@@ -276,7 +391,8 @@ int main(int argc, char** argv) {
           row << " at a median gamma " << median(lost_gamma) << ", eps_v " << 100 * median(lost_ev)
               << " %";
         row << "; " << loose << " increments held within 5 tolerances; "
-            << 1e3 * seconds / std::max(1L, evaluations) << " ms/evaluation";
+            << (inertial > 0 ? 1e6 : 1e3) * seconds / std::max(1L, evaluations)
+            << (inertial > 0 ? " us/DEM step" : " ms/evaluation");
         std::printf("%s\n", row.str().c_str());
         std::fflush(stdout);
       }

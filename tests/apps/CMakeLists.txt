@@ -136,6 +136,17 @@ add_test(NAME app.rev_shear_study.tiny_run
          COMMAND bash -c "$0 --input $1 --sizes 3 --count 4 --final 0.05 --increments 5 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 1e-2"
                  $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear.csv
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
+# The same REVs sheared as a DEM (--dynamic, coupling::RevFlow) under P and T: the servo holds
+# the increments' mean stresses at -p (to 2 %: the first sheared increment, where the dilation
+# sets in, lags by 1 %), the shear stiffness is positive, the packing dilates.
+add_test(NAME app.rev_shear_study.dynamic_tiny_run
+         COMMAND bash -c "$0 --input $1 --sizes 3 --constraints P,T --count 4 --final 0.05 --increments 5 --dynamic 2.5e-3 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 2e-2"
+                 $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear_dynamic.csv
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
+add_test(NAME app.rev_shear_study.refuses.dynamic_with_flow
+         COMMAND ${expect} "exclude each other" 1 $<TARGET_FILE:rev_shear_study> --dynamic 1e-3 --flow 10)
+add_test(NAME app.rev_shear_study.refuses.bad_inertial_number
+         COMMAND ${expect} "--dynamic" 1 $<TARGET_FILE:rev_shear_study> --dynamic fast)
 add_test(NAME app.rev_shear_study.refuses.bad_final
          COMMAND ${expect} "--final" 1 $<TARGET_FILE:rev_shear_study> --final 3)
 # The neighbourhoods' strain of the tiny run (not localized at 0.3 %): their mean is the
@@ -155,5 +166,6 @@ add_test(NAME app.rev_constraint_study.tiny_run
 add_test(NAME app.rev_constraint_study.refuses.bad_constraint
          COMMAND ${expect} "--constraints lists D, P and/or T" 1
                  $<TARGET_FILE:rev_constraint_study> --constraints P,X)
-set_tests_properties(app.rev_shear_study.tiny_run app.dem_local_strain.tiny_run
+set_tests_properties(app.rev_shear_study.tiny_run app.rev_shear_study.dynamic_tiny_run
+                     app.dem_local_strain.tiny_run
                      app.rev_constraint_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run)

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks a rev_shear_study table (simple shear at constant normal stress) for its physics.
+"""Checks a rev_shear_study table (shear at constant normal stress, static or as a DEM).
 
 Usage: check_rev_shear.py TABLE TOLERANCE
 

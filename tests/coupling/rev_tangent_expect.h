@@ -14,6 +14,14 @@ struct Rev5 {
   double radius;
 };
 
+/// The REV parameters of the constraint tests: constraint `b`, the rim-half average.
+inline coupling::RevMaterialParameters with_boundary(coupling::RevBoundary b) {
+  coupling::RevMaterialParameters p;
+  p.boundary = b;
+  p.stress = coupling::RevStressDefinition::rim_half;
+  return p;
+}
+
 /// REV_5 around the central grain of the relaxed packing.
 inline Rev5 central_rev5() {
   const auto& p = relaxed_packing();

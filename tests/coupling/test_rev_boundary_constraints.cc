@@ -19,13 +19,6 @@ using micro::Vec2;
 
 namespace {
 
-coupling::RevMaterialParameters with(RevBoundary b) {
-  coupling::RevMaterialParameters p;
-  p.boundary = b;
-  p.stress = coupling::RevStressDefinition::rim_half;
-  return p;
-}
-
 class RevBoundaryConstraint : public ::testing::TestWithParam<RevBoundary> {};
 
 } // namespace
@@ -33,7 +26,7 @@ class RevBoundaryConstraint : public ::testing::TestWithParam<RevBoundary> {};
 TEST_P(RevBoundaryConstraint, HoldsToRoundOffAndTheInteriorIsBalanced) {
   const auto& p = test::relaxed_packing();
   const test::Rev5 r = test::central_rev5();
-  RevMaterialPoint point(p.sample, r.basis, r.radius, with(GetParam()));
+  RevMaterialPoint point(p.sample, r.basis, r.radius, test::with_boundary(GetParam()));
   for (int i = 1; i <= 3; ++i) {
     CosseratKinematics k = test::mixed_increment(p.mean_diameter);
     k.strain *= 10.0 * i;
@@ -54,7 +47,7 @@ TEST_P(RevBoundaryConstraint, CondensedTangentEqualsCentralDifferences) {
   // faces at no cost): its equilibrium after a committed increment depends on the path by
   // 0.3 % in T22, so differences there measure the predictor as well. From the source state
   // the equilibrium is unique to round-off and the tangent is checked there.
-  test::expect_condensed_tangent_equals_differences(with(GetParam()),
+  test::expect_condensed_tangent_equals_differences(test::with_boundary(GetParam()),
                                                     GetParam() == RevBoundary::periodic);
 }
 
@@ -70,7 +63,8 @@ TEST(RevBoundaryReactions, PeriodicPairsCarryOppositeForcesAndMinimalOnesAreAffi
   k.strain *= 20.0;
   k.curvature *= 20.0;
 
-  RevMaterialPoint periodic(p.sample, r.basis, r.radius, with(RevBoundary::periodic));
+  RevMaterialPoint periodic(p.sample, r.basis, r.radius,
+                            test::with_boundary(RevBoundary::periodic));
   ASSERT_TRUE(periodic.evaluate(k).converged);
   ASSERT_FALSE(periodic.periodic_pairs().empty());
   const micro::Sample& sp = periodic.trial_state();
@@ -92,7 +86,7 @@ TEST(RevBoundaryReactions, PeriodicPairsCarryOppositeForcesAndMinimalOnesAreAffi
     EXPECT_GT(sp.reaction_force(a).norm(), 1e-3 * scale); // the pairs do carry load
   }
 
-  RevMaterialPoint minimal(p.sample, r.basis, r.radius, with(RevBoundary::minimal));
+  RevMaterialPoint minimal(p.sample, r.basis, r.radius, test::with_boundary(RevBoundary::minimal));
   ASSERT_TRUE(minimal.evaluate(k).converged);
   const micro::Sample& sm = minimal.trial_state();
   // Reactions f^p = lambda + Lambda (X^p - Xbar): fit by least squares, no remainder.
@@ -119,7 +113,7 @@ TEST(RevBoundaryOrdering, PeriodicAndMinimalAreSofterThanAffineAtTheSourceState)
   const test::Rev5 r = test::central_rev5();
   // The tangent at zero drive: the source state is the equilibrium of all three.
   auto tangent = [&](RevBoundary b) {
-    RevMaterialPoint point(p.sample, r.basis, r.radius, with(b));
+    RevMaterialPoint point(p.sample, r.basis, r.radius, test::with_boundary(b));
     const auto& res = point.evaluate(CosseratKinematics{}, true);
     EXPECT_TRUE(res.condensed_tangent) << to_string(b);
     return Eigen::Matrix<double, 6, 6>(res.tangent);
@@ -147,7 +141,7 @@ TEST(RevBoundaryOrdering, PeriodicAndMinimalAreSofterThanAffineAtTheSourceState)
 TEST(RevBoundaryConstraint, PeriodicAndMinimalNeedTheNewtonSolver) {
   const auto& p = test::relaxed_packing();
   const test::Rev5 r = test::central_rev5();
-  auto params = with(RevBoundary::minimal);
+  auto params = test::with_boundary(RevBoundary::minimal);
   params.solver = coupling::RevSolver::dynamic;
   EXPECT_THROW(RevMaterialPoint(p.sample, r.basis, r.radius, params), std::invalid_argument);
   params.boundary = RevBoundary::affine;

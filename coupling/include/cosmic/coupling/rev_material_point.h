@@ -324,6 +324,8 @@ public:
   /// |sum a q - b| / max(1, |b|) (micro::DofConstraints::violation) [m, rad].
   double constraint_violation() const;
   int boundary_particles() const { return static_cast<int>(boundary_.size()); }
+  /// The REV grain ids of the boundary particles.
+  const std::vector<int>& boundary_ids() const { return boundary_; }
   double mean_diameter() const { return mean_diameter_; }
   /// The largest component of the increment from the committed kinematics to k: |dgamma_ij|
   /// and |dkappa_j| times the mean diameter (flow_strain, and FE2's Max strain increment).
@@ -331,6 +333,15 @@ public:
   const CosseratKinematics& committed_kinematics() const { return committed_kinematics_; }
   const micro::Sample& committed_state() const { return committed_; }
   const micro::Sample& trial_state() const { return trial_; }
+  const RevMaterialParameters& parameters() const { return params_; }
+
+  /// For a dynamics of this REV's grains (rev_flow.h), with solver newton: its boundary
+  /// constraints (closed; dofs x, y, theta per REV grain), their right-hand sides for the
+  /// kinematics k, and the averages of any state `s` of its grains (its stress definition,
+  /// from the reactions -f of the boundary particles).
+  const micro::DofConstraints& constraints() const { return constraints_; }
+  Eigen::VectorXd constraint_values(const CosseratKinematics& k) const;
+  RevResult average_of(const micro::Sample& s) const { return average(s); }
 
 private:
   /// Drives `s` (at kinematics `from`) to `to` and relaxes it; returns the steps taken.
@@ -342,8 +353,6 @@ private:
               micro::StaticSolverReport& report) const;
   /// Builds constraints_, constraint_offsets_ and constraint_rates_ for params_.boundary.
   void build_constraints();
-  /// The right-hand sides of the boundary constraints for the kinematics k.
-  Eigen::VectorXd constraint_values(const CosseratKinematics& k) const;
   /// Moves q by the affine motion of the increment from `from` to `to`.
   void predict(Eigen::VectorXd& q, const CosseratKinematics& from,
                const CosseratKinematics& to) const;
