@@ -11,6 +11,7 @@ add_library(cosmic_micro
   src/neighbor_list.cc
   src/sample.cc
   src/sample_io.cc
+  src/periodic_cell.cc
   src/packing.cc
   src/biaxial.cc
   src/atomic_file.cc

@@ -42,6 +42,8 @@
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
+#include "shear_flow.h"
+#include "shear_path.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -62,22 +64,6 @@ namespace {
 
 using namespace cosmic;
 
-/// One REV's path: per increment the shear, the normal strains, tau / p, the normal stresses
-/// held and the ellipticity indicator of its tangent.
-struct ShearPath {
-  std::vector<double> gamma, tau_ratio, ellipticity;
-  std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
-  std::vector<bool> flowing; ///< the answer was the bounded flow (--flow), not an equilibrium
-  std::vector<std::pair<double, double>> normal_strain; ///< gamma11, gamma22 as adjusted
-  std::vector<bool> loose; ///< held within 5 tolerances only (the REV jumps between states)
-  bool failed = false;
-  std::string failure;
-  double seconds = 0;
-  long evaluations = 0;
-
-  double eps_v(std::size_t i) const { return normal_strain[i].first + normal_strain[i].second; }
-};
-
 /// The REV's kinematics for the shear g and the adjusted normal strains x = (gamma11, gamma22).
 coupling::CosseratKinematics shear_kinematics(double g, const Eigen::Vector2d& x) {
   coupling::CosseratKinematics k;
@@ -90,10 +76,10 @@ coupling::CosseratKinematics shear_kinematics(double g, const Eigen::Vector2d& x
 
 /// One REV sheared under -p on both normals, held to `tolerance` p; stops at the first
 /// increment without an equilibrium or whose stresses cannot be held.
-ShearPath drive(const micro::Sample& source, int basis, double radius,
+apps::ShearPath drive(const micro::Sample& source, int basis, double radius,
                 const coupling::RevMaterialParameters& params, double pressure, double final_shear,
                 int increments, double tolerance) {
-  ShearPath out;
+  apps::ShearPath out;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     coupling::RevMaterialPoint point(source, basis, radius, params);
@@ -161,6 +147,7 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
       const Eigen::Matrix2d& T = r->average.stress;
       out.gamma.push_back(g);
       out.normal_strain.emplace_back(x(0), x(1));
+      out.area_change.push_back((1 + x(0)) * (1 + x(1)) - 0.25 * g * g - 1);
       out.loose.push_back(best_worst >= tolerance * pressure);
       out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
       out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
@@ -178,21 +165,11 @@ ShearPath drive(const micro::Sample& source, int basis, double radius,
   return out;
 }
 
-/// The servo of the flowing REV's normal strains: the specimen's side-wall servo (walls.h) with
-/// the REV's own stiffness, per normal: rate = gain e / (C dt) + integral, e = -(<T>ii + p).
-struct FlowServo {
-  double gain = 0.02, integral_steps = 200;
-};
-
-/// One REV sheared as a DEM (coupling::RevFlow) at the inertial number `inertial`, gamma12 =
-/// gamma21 at a constant rate, gamma11 and gamma22 servo-controlled to <T>11 = <T>22 = -p; one
-/// row per increment with the stresses averaged over it and the strains at its end.
-ShearPath drive_flow(const micro::Sample& source, int basis, double radius,
-                     const coupling::RevMaterialParameters& params, double pressure,
-                     double final_shear, int increments, double inertial, double tolerance,
-                     const FlowServo& servo) {
-  ShearPath out;
-  const auto t0 = std::chrono::steady_clock::now();
+/// One REV sheared as a DEM (coupling::RevFlow) at the inertial number `inertial`.
+apps::ShearPath drive_flow(const micro::Sample& source, int basis, double radius,
+                           const coupling::RevMaterialParameters& params, double pressure,
+                           double final_shear, int increments, double inertial,
+                           double tolerance) {
   try {
     coupling::RevMaterialPoint point(source, basis, radius, params);
     // The servo's stiffness: d<T>11/dgamma11 and d<T>22/dgamma22 of the consolidated state.
@@ -201,67 +178,134 @@ ShearPath drive_flow(const micro::Sample& source, int basis, double radius,
     if (!(C(0, 0) > 0 && C(3, 3) > 0))
       throw std::runtime_error("no positive normal stiffness at zero strain for the servo");
     coupling::RevFlow flow(point);
-    const double dt = flow.time_step();
+    apps::RevFlowBody body{flow, Eigen::Vector2d(C(0, 0), C(3, 3))};
     const double density = source.mass(basis) / source.area(basis);
-    const double nominal = inertial / (point.mean_diameter() * std::sqrt(density / pressure));
-    const long steps = std::max(1L, std::lround(final_shear / increments / (nominal * dt)));
-    const double rate = final_shear / increments / (steps * dt); // whole steps per increment
-    const double v_max = 10 * rate;
-    Eigen::Vector2d integral = Eigen::Vector2d::Zero();
-    const auto record = [&](const Eigen::Matrix2d& T) {
-      const Eigen::Matrix2d& g = flow.kinematics().strain;
-      out.gamma.push_back(g(0, 1) + g(1, 0));
-      out.normal_strain.emplace_back(g(0, 0), g(1, 1));
-      out.loose.push_back(false);
-      out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / pressure);
-      out.normal_ratio.emplace_back(T(0, 0) / pressure, T(1, 1) / pressure);
-      out.flowing.push_back(true);
-      out.ellipticity.push_back(std::numeric_limits<double>::quiet_NaN());
-    };
-    // Increment 0 holds the shear at zero while the servo takes the normal stresses to -p.
-    for (int i = 0; i <= increments; ++i) {
-      const double shear_rate = i == 0 ? 0.0 : rate;
-      Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
-      for (long s = 0; s < steps; ++s) {
-        const Eigen::Matrix2d T = flow.average().stress;
-        Eigen::Matrix2d r;
-        for (int c = 0; c < 2; ++c) {
-          const double v_p = servo.gain * -(T(c, c) + pressure) / (C(3 * c, 3 * c) * dt);
-          if (servo.integral_steps > 0)
-            integral(c) = std::clamp(integral(c) + v_p / servo.integral_steps, -v_max, v_max);
-          r(c, c) = std::clamp(v_p + integral(c), -v_max, v_max);
-        }
-        r(0, 1) = r(1, 0) = 0.5 * shear_rate;
-        flow.set_rate(r);
-        flow.step();
-        sum += flow.average().stress;
-      }
-      out.evaluations += steps;
-      const Eigen::Matrix2d mean = sum / steps;
-      const Eigen::Matrix2d& g = flow.kinematics().strain;
-      std::ostringstream m;
-      if (const int n = flow.grains_outside_frame(); n > 0)
-        m << n << " grain(s) left the REV's frame at gamma = " << g(0, 1) + g(1, 0);
-      // The REV no longer carries the confinement: over an increment the servo misses -p by
-      // more than five tolerances (as the static path's loose bound).
-      const double miss =
-          std::max(std::abs(mean(0, 0) + pressure), std::abs(mean(1, 1) + pressure));
-      if (m.str().empty() && i > 0 && miss > 5 * tolerance * pressure)
-        m << "-p not held at gamma = " << g(0, 1) + g(1, 0) << " (the increment's mean off by "
-          << 100 * miss / pressure << " % of p)";
-      if (!m.str().empty()) {
-        if (!out.gamma.empty())
-          m << "; eps_v was " << 100 * out.eps_v(out.gamma.size() - 1) << " %";
-        throw std::runtime_error(m.str());
-      }
-      record(mean);
-    }
+    apps::ShearFlowControl control;
+    control.pressure = pressure;
+    control.tolerance = tolerance;
+    apps::shear_steps(final_shear, increments,
+                      inertial / (point.mean_diameter() * std::sqrt(density / pressure)),
+                      flow.time_step(), control);
+    return apps::shear_at_constant_pressure(body, control);
   } catch (const std::exception& e) {
+    apps::ShearPath out;
     out.failed = true;
     out.failure = e.what();
+    return out;
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return out;
+}
+
+/// A periodic cell of `columns` x about as many grains of the specimen's kind (spacing,
+/// disorder, density, contact law; the packing's own random seed), consolidated to -p by the
+/// servo and then sheared as a DEM; strains from the consolidated cell.
+apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std::uint64_t seed,
+                           double final_shear, int increments, double inertial, double tolerance) {
+  try {
+    micro::PeriodicPackingParameters pp;
+    pp.columns = columns;
+    pp.rows = std::max(4, 2 * static_cast<int>(std::lround(columns / std::sqrt(3.0))));
+    // The specimen's lattice spacing: its box holds its grains, a^2 sqrt(3) / 2 each.
+    const double box = bp.width * bp.width * bp.height_to_width;
+    pp.spacing = std::sqrt(box / (bp.grains * std::sqrt(3.0) / 2));
+    pp.disorder = bp.disorder;
+    pp.seed = seed;
+    micro::PeriodicCellParameters cp;
+    cp.contact = bp.contact;
+    cp.density = bp.density;
+    cp.time_step = bp.time_step;
+    cp.time_step_fraction = bp.time_step_fraction;
+    cp.max_overlap_ratio = bp.max_overlap_ratio;
+    micro::PeriodicCell cell(micro::periodic_voronoi_packing(pp), cp);
+    apps::CellBody body{cell};
+    apps::ShearFlowControl control;
+    control.pressure = bp.pressure;
+    control.tolerance = tolerance;
+    control.settle_increments = 200;
+    control.from_settled = true;
+    apps::shear_steps(final_shear, increments,
+                      inertial / (cell.mean_diameter() * std::sqrt(bp.density / bp.pressure)),
+                      cell.time_step(), control);
+    return apps::shear_at_constant_pressure(body, control);
+  } catch (const std::exception& e) {
+    apps::ShearPath out;
+    out.failed = true;
+    out.failure = e.what();
+    return out;
+  }
+}
+
+/// Writes the rows of one group of paths (a size and constraint, or the periodic cells) to
+/// `csv` and prints its summary: the median peak tau / p and its shear, eps_v at 0.1, 0.2 and 0.3
+/// over the points held there, the points lost, and the cost.
+void report(long size, const std::string& label, const std::string& name,
+            const std::vector<int>& ids, const std::vector<apps::ShearPath>& paths,
+            double final_shear, bool dem, std::ostream& csv) {
+  for (std::size_t b = 0; b < paths.size(); ++b)
+    for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
+      csv << size << ',' << label << ',' << b << ',' << ids[b] << ',' << i << ','
+          << paths[b].gamma[i] << ',' << paths[b].normal_strain[i].first << ','
+          << paths[b].normal_strain[i].second << ',' << paths[b].eps_v(i) << ',' << paths[b].area_change[i] << ','
+          << paths[b].tau_ratio[i] << ',' << paths[b].normal_ratio[i].first << ','
+          << paths[b].normal_ratio[i].second << ',' << paths[b].ellipticity[i] << ','
+          << int(paths[b].flowing[i]) << ',' << int(paths[b].loose[i]) << ',' << final_shear
+          << '\n';
+  double seconds = 0;
+  long evaluations = 0, loose = 0;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    seconds += paths[i].seconds;
+    evaluations += paths[i].evaluations;
+    loose += std::count(paths[i].loose.begin(), paths[i].loose.end(), true);
+    if (paths[i].failed) {
+      std::cerr << "  point " << i << " (grain " << ids[i] << "): " << paths[i].failure
+                << '\n';
+    }
+  }
+  // Per point: its peak tau / p and the shear there, and where it was lost. At the
+  // shears of the table: eps_v over the points held there, and how many.
+  std::vector<double> peak_tau, peak_gamma, lost_gamma, lost_ev;
+  for (const auto& path : paths) {
+    if (path.gamma.empty())
+      continue;
+    const auto k = std::max_element(path.tau_ratio.begin(), path.tau_ratio.end()) -
+                   path.tau_ratio.begin();
+    peak_tau.push_back(path.tau_ratio[k]);
+    peak_gamma.push_back(path.gamma[k]);
+    if (path.failed) {
+      lost_gamma.push_back(path.gamma.back());
+      lost_ev.push_back(path.eps_v(path.gamma.size() - 1));
+    }
+  }
+  const auto median = [](std::vector<double> v) {
+    if (v.empty())
+      return std::numeric_limits<double>::quiet_NaN();
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::ostringstream row;
+  row.precision(3);
+  row << name << ": " << paths.size() << " points; peak tau/p " << median(peak_tau)
+      << " at gamma " << median(peak_gamma) << " (medians); eps_v";
+  for (const double at : {0.1, 0.2, 0.3}) {
+    double e = 0;
+    int held = 0;
+    for (const auto& path : paths)
+      for (std::size_t i = 0; i < path.gamma.size(); ++i)
+        if (std::abs(path.gamma[i] - at) < 1e-9) {
+          e += path.eps_v(i);
+          ++held;
+        }
+    if (held > 0)
+      row << " " << 100 * e / held << " % at " << at << " (" << held << ")";
+  }
+  row << "; " << lost_gamma.size() << " lost";
+  if (!lost_gamma.empty())
+    row << " at a median gamma " << median(lost_gamma) << ", eps_v " << 100 * median(lost_ev)
+        << " %";
+  row << "; " << loose << " increments held within 5 tolerances; "
+      << (dem ? 1e6 : 1e3) * seconds / std::max(1L, evaluations)
+      << (dem ? " us/DEM step" : " ms/evaluation");
+  std::printf("%s\n", row.str().c_str());
+  std::fflush(stdout);
 }
 
 } // namespace
@@ -280,6 +324,10 @@ int main(int argc, char** argv) {
                "shear the REVs as a DEM at this inertial number of the shear rate, with the "
                "normal strains servo-controlled to -p (0: the static path)",
                "I");
+  long cells = 0;
+  options.integer("--periodic", &cells, 0,
+                  "shear --count periodic cells this many grains wide, of the specimen's "
+                  "grains, as a DEM (needs --dynamic; --sizes and --constraints do not apply)");
   double inertial = 0;
   try {
     if (!o.parse(options, argc, argv, 2, true, "a shear"))
@@ -291,6 +339,10 @@ int main(int argc, char** argv) {
     inertial = *i;
     if (inertial > 0 && flow > 0)
       throw apps::UsageError("--dynamic and --flow exclude each other");
+    if (cells > 0 && inertial == 0)
+      throw apps::UsageError("--periodic needs --dynamic I (a cell is sheared as a DEM)");
+    if (cells != 0 && cells < 3)
+      throw apps::UsageError("--periodic needs at least 3 grains across");
   } catch (const apps::UsageError& e) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
@@ -298,6 +350,7 @@ int main(int argc, char** argv) {
   const std::string& input = o.input;
   const long count = o.count, increments = o.increments, threads = o.threads;
   const double quasi_static = o.quasi_static, final_shear = o.final_value;
+  const double tolerance = quasi_static > 0 ? quasi_static : 1e-3;
   try {
     const std::vector<long> sizes = apps::parse_rev_sizes(o.sizes);
     const apps::StudySpecimen specimen(input);
@@ -307,94 +360,40 @@ int main(int argc, char** argv) {
     std::ofstream csv(o.output);
     if (!csv)
       throw std::runtime_error("cannot write " + o.output);
-    csv << "size,constraint,point,grain,increment,gamma,gamma11,gamma22,eps_v,tau_over_p,"
+    csv << "size,constraint,point,grain,increment,gamma,gamma11,gamma22,eps_v,area_change,"
+           "tau_over_p,"
            "T11_over_p,T22_over_p,ellipticity,flowing,loose,final\n";
     std::printf("Shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld increments%s\n",
                 -p / 1e3, final_shear, increments,
                 inertial > 0 ? (", as a DEM at the inertial number " + dynamic).c_str() : "");
-    for (const long n : sizes) {
+    if (cells > 0) {
+      std::vector<int> seeds(static_cast<std::size_t>(count));
+      std::vector<apps::ShearPath> paths(seeds.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
+      for (std::size_t b = 0; b < seeds.size(); ++b) {
+        seeds[b] = static_cast<int>(b) + 1;
+        paths[b] = drive_cell(bp, static_cast<int>(cells), static_cast<std::uint64_t>(seeds[b]),
+                              final_shear, static_cast<int>(increments), inertial, tolerance);
+      }
+      report(cells, "C", "periodic cell " + std::to_string(cells) + " grains wide", seeds, paths,
+             final_shear, true, csv);
+    }
+    for (const long n : cells > 0 ? std::vector<long>{} : sizes) {
       const double radius = specimen.radius(n);
       const std::vector<int> basis = specimen.basis(n, count);
       for (const auto& kind : o.kinds) {
         coupling::RevMaterialParameters params =
             apps::study_rev_parameters(kind.boundary, o.relaxation, quasi_static);
         params.flow_iterations = static_cast<int>(flow);
-        std::vector<ShearPath> paths(basis.size());
+        std::vector<apps::ShearPath> paths(basis.size());
 #pragma omp parallel for schedule(dynamic, 1) num_threads(static_cast <int>(threads))
         for (std::size_t b = 0; b < basis.size(); ++b)
           paths[b] = inertial > 0 ? drive_flow(source, basis[b], radius, params, p, final_shear,
-                                               static_cast<int>(increments), inertial,
-                                               quasi_static > 0 ? quasi_static : 1e-3, FlowServo{})
+                                               static_cast<int>(increments), inertial, tolerance)
                                   : drive(source, basis[b], radius, params, p, final_shear,
-                                          static_cast<int>(increments),
-                                          quasi_static > 0 ? quasi_static : 1e-3);
-        for (std::size_t b = 0; b < paths.size(); ++b)
-          for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
-            csv << n << ',' << kind.label << ',' << b << ',' << basis[b] << ',' << i << ','
-                << paths[b].gamma[i] << ',' << paths[b].normal_strain[i].first << ','
-                << paths[b].normal_strain[i].second << ',' << paths[b].eps_v(i) << ','
-                << paths[b].tau_ratio[i] << ',' << paths[b].normal_ratio[i].first << ','
-                << paths[b].normal_ratio[i].second << ',' << paths[b].ellipticity[i] << ','
-                << int(paths[b].flowing[i]) << ',' << int(paths[b].loose[i]) << ',' << final_shear
-                << '\n';
-        double seconds = 0;
-        long evaluations = 0, loose = 0;
-        for (std::size_t i = 0; i < paths.size(); ++i) {
-          seconds += paths[i].seconds;
-          evaluations += paths[i].evaluations;
-          loose += std::count(paths[i].loose.begin(), paths[i].loose.end(), true);
-          if (paths[i].failed) {
-            std::cerr << "  point " << i << " (grain " << basis[i] << "): " << paths[i].failure
-                      << '\n';
-          }
-        }
-        // Per point: its peak tau / p and the shear there, and where it was lost. At the
-        // shears of the table: eps_v over the points held there, and how many.
-        const std::string name = std::string(kind.label) + " REV_" + std::to_string(n);
-        std::vector<double> peak_tau, peak_gamma, lost_gamma, lost_ev;
-        for (const auto& path : paths) {
-          if (path.gamma.empty())
-            continue;
-          const auto k = std::max_element(path.tau_ratio.begin(), path.tau_ratio.end()) -
-                         path.tau_ratio.begin();
-          peak_tau.push_back(path.tau_ratio[k]);
-          peak_gamma.push_back(path.gamma[k]);
-          if (path.failed) {
-            lost_gamma.push_back(path.gamma.back());
-            lost_ev.push_back(path.eps_v(path.gamma.size() - 1));
-          }
-        }
-        const auto median = [](std::vector<double> v) {
-          if (v.empty())
-            return std::numeric_limits<double>::quiet_NaN();
-          std::sort(v.begin(), v.end());
-          return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-        };
-        std::ostringstream row;
-        row.precision(3);
-        row << name << ": " << basis.size() << " points; peak tau/p " << median(peak_tau)
-            << " at gamma " << median(peak_gamma) << " (medians); eps_v";
-        for (const double at : {0.1, 0.2, 0.3}) {
-          double e = 0;
-          int held = 0;
-          for (const auto& path : paths)
-            for (std::size_t i = 0; i < path.gamma.size(); ++i)
-              if (std::abs(path.gamma[i] - at) < 1e-9) {
-                e += path.eps_v(i);
-                ++held;
-              }
-          if (held > 0)
-            row << " " << 100 * e / held << " % at " << at << " (" << held << ")";
-        }
-        row << "; " << lost_gamma.size() << " lost";
-        if (!lost_gamma.empty())
-          row << " at a median gamma " << median(lost_gamma) << ", eps_v " << 100 * median(lost_ev)
-              << " %";
-        row << "; " << loose << " increments held within 5 tolerances; "
-            << (inertial > 0 ? 1e6 : 1e3) * seconds / std::max(1L, evaluations)
-            << (inertial > 0 ? " us/DEM step" : " ms/evaluation");
-        std::printf("%s\n", row.str().c_str());
-        std::fflush(stdout);
+                                          static_cast<int>(increments), tolerance);
+        report(n, kind.label, std::string(kind.label) + " REV_" + std::to_string(n), basis, paths,
+               final_shear, inertial > 0, csv);
       }
     }
     std::printf("Written: %s\n", o.output.c_str());

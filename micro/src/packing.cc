@@ -247,4 +247,83 @@ Packing voronoi_packing(const PackingParameters& p) {
   return out;
 }
 
+Packing periodic_voronoi_packing(const PeriodicPackingParameters& p) {
+  const auto need = [](bool ok, const char* field, const std::string& what) {
+    if (!ok)
+      throw std::invalid_argument(
+          std::string("periodic_voronoi_packing: PeriodicPackingParameters::") + field + " " +
+          what);
+  };
+  need(p.columns >= 3, "columns", "must be >= 3 (got " + std::to_string(p.columns) + ")");
+  need(p.rows >= 4 && p.rows % 2 == 0, "rows",
+       "must be even and >= 4 (got " + std::to_string(p.rows) + ")");
+  need(std::isfinite(p.spacing) && p.spacing > 0.0, "spacing",
+       "must be positive and finite (got " + str(p.spacing) + ")");
+  need(p.disorder >= 0.0 && p.disorder <= 1.0, "disorder",
+       "must lie in [0, 1] (got " + str(p.disorder) + ")");
+  const double a = p.spacing, h = a * sqrt3_half;
+  const double W = p.columns * a, H = p.rows * h;
+  const int n = p.columns * p.rows;
+  const double radius = p.disorder * 0.5 * a;
+  std::mt19937_64 rng(p.seed);
+  Packing out;
+  out.spacing = a;
+  out.period = Vec2(W, H);
+  out.seeds.reserve(n);
+  for (int j = 0; j < p.rows; ++j)
+    for (int i = 0; i < p.columns; ++i) {
+      double u, v;
+      do {
+        u = 2.0 * uniform01(rng) - 1.0;
+        v = 2.0 * uniform01(rng) - 1.0;
+      } while (u * u + v * v > 1.0);
+      double x = (i + 0.5 * (j & 1) + 0.25) * a + radius * u;
+      double y = (j + 0.5) * h + radius * v;
+      x -= W * std::floor(x / W);
+      y -= H * std::floor(y / H);
+      out.seeds.emplace_back(x, y);
+    }
+  // The seeds and their eight images: a central seed's Voronoi cell among them is its cell on
+  // the torus (the period is at least three spacings wide, more than a cell's reach).
+  std::vector<std::pair<Point, int>> points;
+  points.reserve(9 * n);
+  for (int g = 0; g < n; ++g)
+    for (int sx = -1; sx <= 1; ++sx)
+      for (int sy = -1; sy <= 1; ++sy)
+        points.emplace_back(Point(out.seeds[g].x() + sx * W, out.seeds[g].y() + sy * H),
+                            sx == 0 && sy == 0 ? g : -1);
+  Delaunay dt(points.begin(), points.end());
+  std::vector<Delaunay::Vertex_handle> vertex_of(n);
+  int found = 0;
+  for (auto vh : dt.finite_vertex_handles())
+    if (vh->info() >= 0) {
+      vertex_of[vh->info()] = vh;
+      ++found;
+    }
+  if (found != n)
+    throw std::logic_error("periodic_voronoi_packing: coincident seeds");
+  std::vector<Vec2> cell;
+  out.vertices.reserve(7 * n);
+  for (int g = 0; g < n; ++g) {
+    cell.clear();
+    Delaunay::Face_circulator fc = dt.incident_faces(vertex_of[g]), done = fc;
+    do {
+      if (dt.is_infinite(fc))
+        throw std::logic_error("periodic_voronoi_packing: unbounded cell " + std::to_string(g));
+      const Point c = dt.dual(fc);
+      cell.emplace_back(c.x(), c.y());
+    } while (++fc != done);
+    clean_polygon(cell, 1e-12 * a, 1e-10);
+    if (cell.size() < 3)
+      throw std::logic_error("periodic_voronoi_packing: degenerate cell " + std::to_string(g));
+    if (static_cast<int>(cell.size()) > max_polygon_vertices)
+      throw std::runtime_error("periodic_voronoi_packing: cell " + std::to_string(g) + " has " +
+                               std::to_string(cell.size()) + " vertices, more than " +
+                               std::to_string(max_polygon_vertices));
+    out.vertices.insert(out.vertices.end(), cell.begin(), cell.end());
+    out.offset.push_back(static_cast<int>(out.vertices.size()));
+  }
+  return out;
+}
+
 } // namespace cosmic::micro

@@ -8,6 +8,7 @@ add_executable(test_micro
   test_biaxial.cc
   test_neighbor_list.cc
   test_packing.cc
+  test_periodic_cell.cc
   test_overlap.cc
   test_overlap_walls.cc
   test_overlap_derivatives.cc

@@ -41,6 +41,8 @@ struct Packing {
   std::vector<int> offset{0};
   std::vector<Vec2> seeds;
   double spacing = 0.0; ///< lattice spacing a (distance between neighbouring unperturbed seeds)
+  /// A periodic tessellation's period (width, height); (0, 0) for a tessellation of a box.
+  Vec2 period{0, 0};
 
   /// Number of cells.
   int size() const { return static_cast<int>(offset.size()) - 1; }
@@ -54,6 +56,22 @@ struct Packing {
 /// width <= 0, height <= 0, target_grains <= 0, disorder outside [0, 1] (or non-finite values),
 /// and std::runtime_error if a cell would exceed max_polygon_vertices vertices.
 Packing voronoi_packing(const PackingParameters& parameters);
+
+/// Parameters of periodic_voronoi_packing. Lengths in m.
+struct PeriodicPackingParameters {
+  int columns = 10;       ///< seeds per row, >= 3
+  int rows = 10;          ///< rows of seeds, even (the triangular lattice is then periodic), >= 4
+  double spacing = 1.0;   ///< lattice spacing a, > 0
+  double disorder = 0.5;  ///< in [0, 1], as PackingParameters::disorder
+  std::uint64_t seed = 1; ///< random seed of the seed displacements
+};
+
+/// A tessellation of the torus of period W = columns a by H = rows a sqrt(3) / 2: the seeds of
+/// a triangular lattice, each displaced uniformly in a disk of radius disorder a / 2 and wrapped
+/// into [0, W) x [0, H); cell g is the Voronoi cell of seed g among all seeds and their
+/// periodic images, around the seed (it may cross the period's sides). The cells' areas sum
+/// to W H. `period` is (W, H). Throws std::invalid_argument naming the offending field.
+Packing periodic_voronoi_packing(const PeriodicPackingParameters& parameters);
 
 /// Lattice chosen for `parameters`: nx seeds per row, ny rows (nx * ny seeds in total).
 /// Exposed for tests.

@@ -1,0 +1,170 @@
+#pragma once
+/// @file shear_flow.h
+/// A body of grains sheared as a DEM at constant normal stress (rev_shear_study --dynamic and
+/// --periodic; docs/fe2.md, "Sheared as a DEM"): gamma12 = gamma21 grow at a constant rate, and
+/// gamma11 and gamma22 follow the specimen's side-wall servo (micro/walls.h) until the normal
+/// stresses are -p. The body is an REV's flow (coupling::RevFlow) or a periodic cell
+/// (micro::PeriodicCell), behind the small adapters below.
+
+#include "shear_path.h"
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cosmic/coupling/rev_flow.h>
+#include <cosmic/micro/periodic_cell.h>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace cosmic::apps {
+
+/// The servo of the normal strains, per normal: rate = gain e / (C dt) + integral, the integral
+/// growing by the proportional part over integral_steps, e = -(T_ii + p), C the body's normal
+/// stiffness; both parts bounded by v_max. The specimen's side walls use gain 0.02 and 200
+/// steps.
+struct FlowServo {
+  double gain = 0.02, integral_steps = 200;
+};
+
+/// How a body is sheared: the rate of gamma12 + gamma21 [1/s], the increments and the DEM
+/// steps in each, and how the normal stresses are held.
+struct ShearFlowControl {
+  double pressure = 0; ///< p > 0 [Pa]
+  double rate = 0;     ///< of the shear g = gamma12 + gamma21 [1/s]
+  long steps = 1;      ///< DEM steps per increment
+  int increments = 1;
+  double tolerance = 1e-2; ///< an increment's mean stress misses -p by at most 5 of these
+  /// Increment 0 (no shear) is repeated until its mean is within the tolerance, at most this
+  /// many times; then the strains are counted from there (settled = true) or from zero.
+  int settle_increments = 1;
+  bool from_settled = false;
+  FlowServo servo;
+};
+
+/// An REV's flow with the servo's stiffness of its consolidated state.
+struct RevFlowBody {
+  coupling::RevFlow& flow;
+  Eigen::Vector2d stiffness_at_zero; ///< d<T>11/dgamma11, d<T>22/dgamma22
+
+  double time_step() const { return flow.time_step(); }
+  Eigen::Matrix2d stress() const { return flow.average().stress; }
+  Eigen::Matrix2d strain() const { return flow.kinematics().strain; }
+  double stiffness(int c) const { return stiffness_at_zero(c); }
+  void step(const Eigen::Matrix2d& rate) {
+    flow.set_rate(rate);
+    flow.step();
+  }
+  /// Why the REV is no longer a material, or "".
+  std::string lost() const {
+    const int n = flow.grains_outside_frame();
+    return n > 0 ? std::to_string(n) + " grain(s) left the REV's frame" : "";
+  }
+};
+
+/// A periodic cell: its velocity gradient is the rate, its stiffness the contacts' affine one.
+struct CellBody {
+  micro::PeriodicCell& cell;
+
+  double time_step() const { return cell.time_step(); }
+  Eigen::Matrix2d stress() const { return cell.stress(); }
+  Eigen::Matrix2d strain() const { return cell.strain(); }
+  double stiffness(int c) const { return cell.affine_stiffness()(c); }
+  void step(const Eigen::Matrix2d& rate) {
+    cell.set_velocity_gradient(rate);
+    cell.step();
+  }
+  std::string lost() const { return ""; }
+};
+
+/// Shears `body` as `control` says; one row per increment with the stresses averaged over it
+/// and the strains at its end. Lost where body.lost() says so, or where an increment's mean
+/// stress misses -p by more than five tolerances (the body no longer carries the
+/// confinement); a blow-up ends the path too.
+template <class Body>
+ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control) {
+  ShearPath out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const double p = control.pressure, dt = body.time_step(), v_max = 10 * control.rate;
+  Eigen::Vector2d integral = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d F0_inv = Eigen::Matrix2d::Identity(); // the settled state, if counted from
+  const auto relative = [&] {
+    return Eigen::Matrix2d((Eigen::Matrix2d::Identity() + body.strain()) * F0_inv -
+                           Eigen::Matrix2d::Identity());
+  };
+  const auto record = [&](const Eigen::Matrix2d& T) {
+    const Eigen::Matrix2d g = relative();
+    out.gamma.push_back(g(0, 1) + g(1, 0));
+    out.normal_strain.emplace_back(g(0, 0), g(1, 1));
+    out.area_change.push_back((Eigen::Matrix2d::Identity() + g).determinant() - 1);
+    out.loose.push_back(false);
+    out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / p);
+    out.normal_ratio.emplace_back(T(0, 0) / p, T(1, 1) / p);
+    out.flowing.push_back(true);
+    out.ellipticity.push_back(std::numeric_limits<double>::quiet_NaN());
+  };
+  try {
+    int settled = 0;
+    for (int i = 0; i <= control.increments; ++i) {
+      const double shear_rate = i == 0 ? 0.0 : control.rate;
+      Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+      for (long s = 0; s < control.steps; ++s) {
+        const Eigen::Matrix2d T = body.stress();
+        Eigen::Matrix2d r;
+        for (int c = 0; c < 2; ++c) {
+          const double e = -(T(c, c) + p), C = body.stiffness(c);
+          // No stiffness yet (no contact): close in at the largest speed, as a wall does.
+          const double v_p = C > 0 ? control.servo.gain * e / (C * dt) : (e < 0 ? -v_max : v_max);
+          if (control.servo.integral_steps > 0)
+            integral(c) =
+                std::clamp(integral(c) + v_p / control.servo.integral_steps, -v_max, v_max);
+          r(c, c) = std::clamp(v_p + integral(c), -v_max, v_max);
+        }
+        r(0, 1) = r(1, 0) = 0.5 * shear_rate;
+        body.step(r);
+        sum += body.stress();
+      }
+      out.evaluations += control.steps;
+      const Eigen::Matrix2d mean = sum / control.steps;
+      const double miss = std::max(std::abs(mean(0, 0) + p), std::abs(mean(1, 1) + p));
+      if (i == 0 && miss > control.tolerance * p && ++settled < control.settle_increments) {
+        --i; // settle on
+        continue;
+      }
+      if (i == 0 && control.from_settled)
+        F0_inv = (Eigen::Matrix2d::Identity() + body.strain()).inverse();
+      const Eigen::Matrix2d g = relative();
+      std::ostringstream m;
+      if (const std::string why = body.lost(); !why.empty())
+        m << why << " at gamma = " << g(0, 1) + g(1, 0);
+      else if (i > 0 && miss > 5 * control.tolerance * p)
+        m << "-p not held at gamma = " << g(0, 1) + g(1, 0) << " (the increment's mean off by "
+          << 100 * miss / p << " % of p)";
+      if (!m.str().empty()) {
+        if (!out.gamma.empty())
+          m << "; eps_v was " << 100 * out.eps_v(out.gamma.size() - 1) << " %";
+        throw std::runtime_error(m.str());
+      }
+      record(mean);
+    }
+  } catch (const std::exception& e) {
+    out.failed = true;
+    out.failure = e.what();
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+/// Whole DEM steps per increment of `final_shear / increments` at about `nominal_rate`, and the
+/// rate that makes them exact.
+inline void shear_steps(double final_shear, int increments, double nominal_rate, double dt,
+                        ShearFlowControl& control) {
+  control.increments = increments;
+  control.steps = std::max(1L, std::lround(final_shear / increments / (nominal_rate * dt)));
+  control.rate = final_shear / increments / (control.steps * dt);
+}
+
+} // namespace cosmic::apps

@@ -1,0 +1,97 @@
+#pragma once
+/// @file periodic_cell.h
+/// A periodic cell of convex polygon grains (docs/method.md section 2.7): the grains of a
+/// periodic tessellation (packing.h) in a cell whose shape follows a prescribed velocity
+/// gradient, each grain touching the others and their periodic images. Without a boundary of
+/// grains held or paired, its grains rearrange freely: it is the RVE of critical-state DEM
+/// studies and of the FE²–DEM peers.
+///
+/// - Cell: the columns of h = F h0 are its periods, h0 = diag(W, H) from the tessellation, F the
+///   deformation gradient of the cell, F' = L F with L the velocity gradient set by the caller.
+///   gamma = F - I is the cell's total (small-strain, non-symmetric) strain in the convention of
+///   cosmic::coupling (gamma_ij = du_i / dX_j).
+/// - Grains: centres x in the cell (wrapped into it), rotations theta, and the fluctuating
+///   velocities v~ = v - L x, omega. Grain j's image shifted by h n (n integer) meets grain i
+///   where their polygons overlap; every pair is tested with the image nearest in the cell's
+///   fractional coordinates and its eight neighbours (exact while the cell is at least twice as
+///   wide as the largest grain along each period, sheared or not).
+/// - Contact law: the specimen's (contact_law.h), normal forces only, with its dampers; the
+///   relative velocity includes the affine part L (x_j + h n - x_i).
+/// - Integration: velocity Verlet on (x, theta) with the fluctuating velocities; each step the
+///   centres are also carried by the affine field, x += dt L x.
+/// - Stress: Love–Weber over the contacts, T = (1/|det h|) sum_c f_on_i (x_j + h n - x_i)^T
+///   (T_kl: k force direction, l normal; compression negative), the kinetic part left out.
+/// Units: SI per unit thickness.
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <cosmic/micro/contact_law.h>
+#include <cosmic/micro/packing.h>
+#include <cstdint>
+#include <vector>
+
+namespace cosmic::micro {
+
+struct PeriodicCellParameters {
+  ContactParameters contact; ///< normal law only: a tangential law is refused
+  double density = 2650;     ///< grain density [kg/m^3], > 0
+  /// dt [s]; 0: time_step_fraction times 0.1 pi sqrt(m_min / E), as the specimen's.
+  double time_step = 0;
+  double time_step_fraction = 0.25;  ///< (0, 1]
+  double max_overlap_ratio = 0.2;    ///< blow-up: overlap area over the smaller grain's above this
+};
+
+class PeriodicCell {
+public:
+  /// The grains of `packing` (a periodic tessellation: packing.period > 0), at rest, F = I.
+  /// Throws std::invalid_argument for a box tessellation or bad parameters.
+  PeriodicCell(const Packing& packing, const PeriodicCellParameters& parameters);
+
+  /// The cell's velocity gradient from the next step on [1/s].
+  void set_velocity_gradient(const Eigen::Matrix2d& L) { L_ = L; }
+  /// One step. Throws BlowUp (sample.h) for a non-finite state or an overlap past the limit.
+  void step();
+
+  int size() const { return static_cast<int>(mass_.size()); }
+  double time_step() const { return dt_; }
+  std::int64_t steps() const { return steps_; }
+  /// gamma = F - I.
+  Eigen::Matrix2d strain() const { return F_ - Eigen::Matrix2d::Identity(); }
+  /// The periods h = F h0 (columns).
+  Eigen::Matrix2d periods() const { return F_ * h0_; }
+  double area() const { return std::abs(periods().determinant()); }
+  /// Love–Weber stress of the last step (or of the initial state) [Pa].
+  const Eigen::Matrix2d& stress() const { return stress_; }
+  /// d T_kk / d gamma_kk of the affine motion, k = 0, 1: (1/A) sum_c k_n (n_k l_k)^2 over the
+  /// contacts of the last step [Pa]; the servo's stiffness.
+  Eigen::Vector2d affine_stiffness() const { return stiffness_; }
+  int contacts() const { return contacts_; }
+  double kinetic_energy() const; ///< of the fluctuating velocities [J/m]
+  /// sum_g m_g v~_g, the momentum of the fluctuating velocities [kg m/s per m]: every contact
+  /// acts and reacts, so the steps keep it.
+  Vec2 momentum() const;
+  /// Adds dv to grain g's fluctuating velocity (initial conditions, tests).
+  void add_velocity(int g, const Vec2& dv) { v_[g] += dv; }
+  Vec2 position(int g) const { return x_[g]; }
+  double rotation(int g) const { return theta_[g]; }
+  double mean_diameter() const;
+  double mass(int g) const { return mass_[g]; }
+
+private:
+  void forces(); ///< contact forces, moments, stress and stiffness at the current state
+  void world_vertices(int g, Vec2 shift, std::vector<Vec2>& out) const;
+
+  PeriodicCellParameters params_;
+  Eigen::Matrix2d h0_, F_ = Eigen::Matrix2d::Identity(), L_ = Eigen::Matrix2d::Zero();
+  std::vector<std::vector<Vec2>> body_;        ///< vertices about the centroid, body frame
+  std::vector<double> mass_, inertia_, radius_, bound_; ///< equal-area and bounding radii
+  std::vector<Vec2> x_, v_, f_;                ///< centres, fluctuating velocities, forces
+  std::vector<double> theta_, omega_, torque_;
+  Eigen::Matrix2d stress_ = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d stiffness_ = Eigen::Vector2d::Zero();
+  int contacts_ = 0;
+  double dt_ = 0;
+  std::int64_t steps_ = 0;
+};
+
+} // namespace cosmic::micro

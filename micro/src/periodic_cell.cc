@@ -1,0 +1,189 @@
+// PeriodicCell: grains of a periodic tessellation in a deformable cell (periodic_cell.h).
+#include <algorithm>
+#include <cmath>
+#include <cosmic/micro/overlap.h>
+#include <cosmic/micro/periodic_cell.h>
+#include <cosmic/micro/polygon.h>
+#include <cosmic/micro/sample.h>
+#include <stdexcept>
+#include <string>
+
+namespace cosmic::micro {
+
+namespace {
+
+void need(bool ok, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument("PeriodicCell: " + what);
+}
+
+} // namespace
+
+PeriodicCell::PeriodicCell(const Packing& packing, const PeriodicCellParameters& parameters)
+    : params_(parameters) {
+  need(packing.period.x() > 0 && packing.period.y() > 0,
+       "the packing is not periodic (periodic_voronoi_packing makes one)");
+  need(!params_.contact.tangential.enabled, "the tangential contact law is not supported");
+  need(params_.density > 0, "density must be > 0");
+  need(params_.time_step >= 0, "time_step must be >= 0");
+  need(params_.time_step_fraction > 0 && params_.time_step_fraction <= 1,
+       "time_step_fraction must lie in (0, 1]");
+  need(params_.max_overlap_ratio > 0, "max_overlap_ratio must be > 0");
+  h0_ = Eigen::Vector2d(packing.period.x(), packing.period.y()).asDiagonal();
+  const int n = packing.size();
+  double m_min = 1e300;
+  for (int g = 0; g < n; ++g) {
+    const PolygonView p{packing.cell(g), packing.cell_size(g)};
+    const Vec2 c = centroid(p);
+    const double a = signed_area(p);
+    std::vector<Vec2> body;
+    for (int k = 0; k < p.n; ++k)
+      body.push_back(p.v[k] - c);
+    body_.push_back(body);
+    mass_.push_back(params_.density * a);
+    inertia_.push_back(params_.density * polar_moment_about_centroid(p));
+    radius_.push_back(std::sqrt(a / M_PI));
+    bound_.push_back(circumradius(p, c) * (1.0 + 1e-12));
+    // The centre wrapped into the cell.
+    const Vec2 s = h0_.inverse() * c;
+    x_.push_back(h0_ * Vec2(s.x() - std::floor(s.x()), s.y() - std::floor(s.y())));
+    m_min = std::min(m_min, mass_.back());
+  }
+  v_.assign(n, Vec2::Zero());
+  f_.assign(n, Vec2::Zero());
+  theta_.assign(n, 0.0);
+  omega_.assign(n, 0.0);
+  torque_.assign(n, 0.0);
+  dt_ = params_.time_step > 0 ? params_.time_step
+                              : params_.time_step_fraction * 0.1 * M_PI *
+                                    std::sqrt(m_min / params_.contact.normal.stiffness);
+  forces();
+}
+
+double PeriodicCell::mean_diameter() const {
+  double s = 0;
+  for (const double r : radius_)
+    s += 2 * r;
+  return s / size();
+}
+
+double PeriodicCell::kinetic_energy() const {
+  double e = 0;
+  for (int g = 0; g < size(); ++g)
+    e += 0.5 * (mass_[g] * v_[g].squaredNorm() + inertia_[g] * omega_[g] * omega_[g]);
+  return e;
+}
+
+Vec2 PeriodicCell::momentum() const {
+  Vec2 p(0, 0);
+  for (int g = 0; g < size(); ++g)
+    p += mass_[g] * v_[g];
+  return p;
+}
+
+void PeriodicCell::world_vertices(int g, Vec2 shift, std::vector<Vec2>& out) const {
+  const double c = std::cos(theta_[g]), s = std::sin(theta_[g]);
+  out.resize(body_[g].size());
+  for (std::size_t k = 0; k < body_[g].size(); ++k)
+    out[k] = x_[g] + shift + rotate(body_[g][k], c, s);
+}
+
+void PeriodicCell::forces() {
+  const int n = size();
+  const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
+  std::fill(f_.begin(), f_.end(), Vec2::Zero());
+  std::fill(torque_.begin(), torque_.end(), 0.0);
+  Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d stiff = Eigen::Vector2d::Zero();
+  int count = 0;
+  std::vector<Vec2> pi, pj, ni, nj;
+  double worst = 0;
+  int worst_grain = -1;
+  const NormalContactParameters& law = params_.contact.normal;
+  for (int i = 0; i < n; ++i) {
+    world_vertices(i, Vec2::Zero(), pi);
+    ni.resize(pi.size());
+    edge_normals({pi.data(), static_cast<int>(pi.size())}, ni.data());
+    for (int j = i + 1; j < n; ++j) {
+      const Vec2 d = x_[j] - x_[i];
+      const Vec2 s = h_inv * d;
+      const Vec2 n0(-std::round(s.x()), -std::round(s.y()));
+      for (int a = -1; a <= 1; ++a)
+        for (int b = -1; b <= 1; ++b) {
+          const Vec2 shift = h * (n0 + Vec2(a, b));
+          const Vec2 l = d + shift; // from i to j's image
+          if (l.norm() >= bound_[i] + bound_[j])
+            continue;
+          world_vertices(j, shift, pj);
+          nj.resize(pj.size());
+          edge_normals({pj.data(), static_cast<int>(pj.size())}, nj.data());
+          const ConvexShape si{pi.data(), ni.data(), static_cast<int>(pi.size()), x_[i], bound_[i]};
+          const ConvexShape sj{pj.data(), nj.data(), static_cast<int>(pj.size()), x_[j] + shift,
+                               bound_[j]};
+          Overlap ov;
+          if (!convex_overlap(si, sj, l, ov))
+            continue;
+          // Velocities at the contact point, the affine field included.
+          const Vec2 ri = ov.centroid - x_[i], rj = ov.centroid - (x_[j] + shift);
+          const Vec2 vi = v_[i] + L_ * x_[i] + omega_[i] * perp(ri);
+          const Vec2 vj = v_[j] + L_ * (x_[j] + shift) + omega_[j] * perp(rj);
+          ContactState c;
+          c.area = ov.area;
+          c.chord_length = ov.chord_length;
+          c.l_c = law.characteristic_length(radius_[i], radius_[j]);
+          c.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
+          c.normal = ov.normal;
+          c.relative_velocity = vj - vi;
+          double spring = 0, k_n = 0;
+          const Vec2 fj = contact_force(params_.contact, c, dt_, spring, k_n);
+          f_[j] += fj;
+          f_[i] -= fj;
+          torque_[j] += cross(rj, fj);
+          torque_[i] -= cross(ri, fj);
+          lw += (-fj) * l.transpose(); // f_on_i (x_j' - x_i)
+          for (int k = 0; k < 2; ++k)
+            stiff(k) += k_n * std::pow(ov.normal(k) * l(k), 2);
+          ++count;
+          const double ratio = ov.area / (M_PI * std::pow(std::min(radius_[i], radius_[j]), 2));
+          if (ratio > worst) {
+            worst = ratio;
+            worst_grain = i;
+          }
+        }
+    }
+  }
+  const double area = std::abs(h.determinant());
+  stress_ = lw / area;
+  stiffness_ = stiff / area;
+  contacts_ = count;
+  if (worst > params_.max_overlap_ratio)
+    throw BlowUp("PeriodicCell: an overlap of " + std::to_string(worst) + " of a grain's area",
+                 steps_, worst_grain);
+}
+
+void PeriodicCell::step() {
+  const int n = size();
+  for (int g = 0; g < n; ++g) {
+    v_[g] += 0.5 * dt_ * f_[g] / mass_[g];
+    omega_[g] += 0.5 * dt_ * torque_[g] / inertia_[g];
+    x_[g] += dt_ * (v_[g] + L_ * x_[g]);
+    theta_[g] += dt_ * omega_[g];
+  }
+  F_ += dt_ * L_ * F_;
+  // Wrap the centres into the cell (fractional coordinates in [0, 1)).
+  const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
+  for (int g = 0; g < n; ++g) {
+    const Vec2 s = h_inv * x_[g];
+    x_[g] = h * Vec2(s.x() - std::floor(s.x()), s.y() - std::floor(s.y()));
+  }
+  forces();
+  for (int g = 0; g < n; ++g) {
+    v_[g] += 0.5 * dt_ * f_[g] / mass_[g];
+    omega_[g] += 0.5 * dt_ * torque_[g] / inertia_[g];
+    if (!std::isfinite(x_[g].x() + x_[g].y() + v_[g].x() + v_[g].y() + omega_[g]))
+      throw BlowUp("PeriodicCell: a non-finite state", steps_, g);
+  }
+  ++steps_;
+}
+
+} // namespace cosmic::micro
