@@ -9,11 +9,16 @@ table (eps_v and shear of every grain's neighbourhood between the consolidated s
 snapshot); a LABEL names the table's curves (e.g. "static", "flow"). Draws, per table, REV size
 and constraint, the mean eps_v over the points still held and
 the points' ends (where they are lost), and the DEM neighbourhoods' mean eps_v in bins of the
-shear. Prints the table of both at shears 0.05, 0.1, 0.15, 0.2, 0.3 and 0.5: for the REVs the
+shear. Prints the table of both at shears 0.05, 0.1, 0.15, 0.2, 0.3, 0.5 and 1: for the REVs the
 mean over the points held at that shear (their count in brackets), for the DEM the mean over
 the neighbourhoods within 0.025 of it (their count); per REV size the median shear and eps_v
 at which its points are lost. The REVs' shear is the invariant the DEM's side uses,
 2 sqrt(((gamma11 - gamma22) / 2)^2 + (gamma / 2)^2), from their adjusted normal strains.
+
+The volume change is the area change J - 1 = det(I + gamma) - 1 (det(I + H) - 1 for the DEM)
+where every table has it (column area_change), else the trace eps_v = gamma11 + gamma22, which
+exceeds J - 1 by g^2 / 4 under a symmetric shear g (2.25 % at g = 0.3) and not at all under a
+simple shear.
 """
 
 import argparse
@@ -26,7 +31,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-SHEARS = (0.05, 0.1, 0.15, 0.2, 0.3, 0.5)
+SHEARS = (0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 1.0)
+VOLUME = "eps_v"  # the volume change column: area_change where every table has it
 
 
 def read(path):
@@ -41,18 +47,19 @@ def rev_groups(table):
 
 
 def rev_curve(rows):
-    """The mean invariant shear and mean eps_v per increment, [(shear, eps_v, gamma) at each
-    point's end], the points and G of one size and constraint."""
+    """The mean invariant shear and mean volume change per increment over the points held
+    there, [(shear, volume change, gamma) at each point's end], the points and G of one size and
+    constraint."""
     shear = invariant_shear(rows)
-    gammas = np.unique(rows["gamma"])
-    at = [np.isclose(rows["gamma"], g) for g in gammas]
+    # Per increment (a cell's shear differs a little from point to point).
+    at = [rows["increment"] == i for i in np.unique(rows["increment"])]
     mean_shear = np.array([shear[k].mean() for k in at])
-    mean = np.array([rows["eps_v"][k].mean() for k in at])
+    mean = np.array([rows[VOLUME][k].mean() for k in at])
     ends = []
     for p in np.unique(rows["point"]):
         mine = np.nonzero(rows["point"] == p)[0]
         last = mine[np.argmax(rows["increment"][mine])]
-        ends.append((shear[last], rows["eps_v"][last], rows["gamma"][last]))
+        ends.append((shear[last], rows[VOLUME][last], rows["gamma"][last]))
     return mean_shear, mean, ends, len(ends), rows["final"].max()
 
 
@@ -64,7 +71,7 @@ def dem_bins(table, width=0.05):
         inside = (table["shear"] >= a) & (table["shear"] < b)
         if inside.sum() >= 5:
             centres.append(0.5 * (a + b))
-            means.append(table["eps_v"][inside].mean())
+            means.append(table[VOLUME][inside].mean())
             counts.append(int(inside.sum()))
     return np.array(centres), np.array(means), np.array(counts)
 
@@ -86,14 +93,14 @@ def rev_at(rows, shear):
         mine = mine[np.argsort(mine["increment"])]
         g = invariant_shear(mine)
         if g.max() >= shear:
-            values.append(np.interp(shear, np.maximum.accumulate(g), mine["eps_v"]))
+            values.append(np.interp(shear, np.maximum.accumulate(g), mine[VOLUME]))
     return (float(np.mean(values)), len(values)) if values else (float("nan"), 0)
 
 
 def dem_at(table, shear, half=0.025):
     """Mean eps_v of the neighbourhoods within `half` of `shear`, and their count."""
     inside = np.abs(table["shear"] - shear) <= half
-    return (table["eps_v"][inside].mean(), int(inside.sum())) if inside.any() else (float("nan"), 0)
+    return (table[VOLUME][inside].mean(), int(inside.sum())) if inside.any() else (float("nan"), 0)
 
 
 def cell(value, count):
@@ -107,38 +114,43 @@ def main(argv):
     ap.add_argument("-o", "--output", default="rev_dilatancy.png")
     args = ap.parse_args(argv)
 
-    curves = {}  # (label, size, constraint) -> (rows, curve)
-    for spec in args.shear:
-        path, _, label = spec.partition("=")
+    global VOLUME
+    inputs = []
+    for spec in args.shear + args.dem:
+        path = spec.partition("=")[0]
         if not os.path.isfile(path):
             sys.exit(f"rev_dilatancy.py: no table {path}")
-        for (size, kind), rows in rev_groups(read(path)).items():
+        inputs.append(read(path))
+    VOLUME = "area_change" if all("area_change" in t.dtype.names for t in inputs) else "eps_v"
+    curves = {}  # (label, size, constraint) -> (rows, curve)
+    for spec, table in zip(args.shear, inputs):
+        label = spec.partition("=")[2]
+        for (size, kind), rows in rev_groups(table).items():
             curves[(label, size, kind)] = (rows, rev_curve(rows))
     dems = []
-    for spec in args.dem:
+    for spec, table in zip(args.dem, inputs[len(args.shear):]):
         path, _, label = spec.partition("=")
-        if not os.path.isfile(path):
-            sys.exit(f"rev_dilatancy.py: no table {path}")
-        table = read(path)
         dems.append((label or os.path.basename(path), dem_bins(table), table))
 
     def name(label, size, kind):
-        return f"{kind} REV_{size}" + (f", {label}" if label else "")
+        body = f"cell {size} wide" if kind == "C" else f"{kind} REV_{size}"
+        return body + (f", {label}" if label else "")
 
-    print("eps_v [%] (points) at shear " + " ".join(f"{g:>13}" for g in SHEARS))
+    what = "J - 1" if VOLUME == "area_change" else "eps_v"
+    print(f"{what} [%] (points) at shear " + " ".join(f"{g:>13}" for g in SHEARS))
     for key, (rows, _) in curves.items():
         cells = " ".join(cell(*rev_at(rows, g)) for g in SHEARS)
         print(f"{name(*key):<28.28s} {cells}")
     for label, _, table in dems:
         cells = " ".join(cell(*dem_at(table, g)) for g in SHEARS)
         print(f"DEM {label:<24.24s} {cells}")
-    print("points lost: median shear and eps_v there (of the points)")
+    print(f"points lost: median shear and {what} there (of the points)")
     for key, (_, (g, ev, ends, n, final)) in curves.items():
         lost = [e for e in ends if e[2] < final - 1e-12]
         if lost:
             gl, el = np.median([e[0] for e in lost]), np.median([e[1] for e in lost])
             print(f"{name(*key)}: {len(lost)} of {n} lost, median at shear {gl:.2f}, "
-                  f"eps_v {100 * el:.1f} %")
+                  f"{what} {100 * el:.1f} %")
         else:
             print(f"{name(*key)}: none of {n} lost to shear {final:.2f}")
 
@@ -150,8 +162,8 @@ def main(argv):
     for label, (c, ev, _), _ in dems:
         ax.plot(c, 100 * ev, "o--", ms=3, label=f"DEM neighbourhoods, {label}")
     ax.set_xlabel("shear 2√(((γ11 − γ22)/2)² + ((γ12 + γ21)/2)²)")
-    ax.set_ylabel("ε_v [%]")
-    ax.set_title("REVs sheared at constant p, and the DEM's neighbourhoods\n"
+    ax.set_ylabel("area change J − 1 [%]" if VOLUME == "area_change" else "ε_v = γ11 + γ22 [%]")
+    ax.set_title("REVs and periodic cells sheared at constant p, and the DEM's neighbourhoods\n"
                  "×: where a point loses −p, its equilibrium or its frame")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -11,9 +11,9 @@
 // (X_j - X_i)) gives the strain an REV there would be asked: gamma = H (small strain, as the
 // REV's boundary motion u = gamma X), eps_v = H11 + H22, and the shear
 // g = 2 sqrt(((H11 - H22) / 2)^2 + ((H12 + H21) / 2)^2). Writes FILE (default
-// DIR/local_strain_K.csv: x, y, eps_v, shear per grain) and prints, in bins of the shear, the
-// neighbourhoods' count and their mean and largest eps_v: the DEM's own dilatancy, which the
-// REVs' simple-shear paths (rev_shear_study) can be set beside.
+// DIR/local_strain_K.csv: x, y, eps_v, shear, H and the area change J - 1 per grain) and prints, in
+// bins of the shear, the neighbourhoods' count and their mean and largest eps_v: the DEM's own
+// dilatancy, which the REVs' simple-shear paths (rev_shear_study) can be set beside.
 #include "cli.h"
 #include "local_strain.h"
 #include "options.h"
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
     std::ofstream csv(output);
     if (!csv)
       throw std::runtime_error("cannot write " + output);
-    csv << "grain,x,y,eps_v,shear\n";
+    csv << "grain,x,y,eps_v,shear,H11,H12,H21,H22,area_change\n";
     // Bins of the shear, 0.05 wide, to 1.
     constexpr int bins = 20;
     std::vector<long> count(bins + 1, 0);
@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
     for (const auto& s : strains) {
       const double ev = s.volumetric(), shear = s.shear();
       csv << s.grain << ',' << s.position.x() << ',' << s.position.y() << ',' << ev << ',' << shear
-          << '\n';
+          << ',' << s.H(0, 0) << ',' << s.H(0, 1) << ',' << s.H(1, 0) << ',' << s.H(1, 1) << ','
+          << s.area_change() << '\n';
       const int b = std::min(bins, static_cast<int>(shear / 0.05));
       ++count[b];
       sum[b] += ev;

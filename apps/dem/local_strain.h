@@ -6,6 +6,7 @@
 /// by u = gamma X), so the DEM's local dilatancy can be set beside the REVs' (docs/fe2.md).
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <cosmic/micro/snapshot.h>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct LocalStrain {
   int neighbours = 0;
 
   double volumetric() const { return H.trace(); } ///< eps_v = H11 + H22 (small strain)
+  /// J - 1 = det(I + H) - 1, the area change at finite strain (rotation-free).
+  double area_change() const { return (Eigen::Matrix2d::Identity() + H).determinant() - 1; }
   /// The engineering shear of the symmetric part: 2 sqrt(((H11 - H22) / 2)^2 + e12^2).
   double shear() const;
 };

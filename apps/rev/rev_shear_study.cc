@@ -3,7 +3,7 @@
 //
 //   rev_shear_study [--input DIR] [--sizes 5,9] [--constraints P] [--count K] [--final G]
 //                   [--increments N] [--relaxation continuation|descent] [--quasi-static TOL]
-//                   [--output FILE] [--threads T] [--flow F] [--dynamic I]
+//                   [--output FILE] [--threads T] [--flow F] [--dynamic I] [--periodic N]
 //
 // DIR (default output/dem_biaxial) is a dem_biaxial run: its parameters.prm and its
 // consolidated state snapshots/snapshot_0000.bin. For each size n, about K (default 12) basis
@@ -39,6 +39,16 @@
 // end. A point is lost where an interior grain leaves the REV's frame, where the mean stress
 // of an increment misses -p by more than five tolerances (the REV no longer carries the
 // confinement), or where the DEM blows up.
+//
+// With --periodic N (and --dynamic I) the bodies are K periodic cells (micro::PeriodicCell,
+// docs/method.md 2.7) of N columns and about as many rows of grains of the specimen's kind (its
+// lattice spacing, disorder, density and contact law; random seeds 1..K), consolidated to -p by
+// the same servo and then sheared as a DEM in simple shear (gamma12 alone, the cell's height
+// kept by the servo), strains from the consolidated cell. A cell has no frame to lose: its
+// grains touch their neighbours' images across the period.
+//
+// Every table row also has the area change J - 1 = det(I + gamma) - 1, which the trace eps_v
+// exceeds by gamma12 gamma21 - gamma11 gamma22 (g^2 / 4 under a symmetric shear g).
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
@@ -77,8 +87,8 @@ coupling::CosseratKinematics shear_kinematics(double g, const Eigen::Vector2d& x
 /// One REV sheared under -p on both normals, held to `tolerance` p; stops at the first
 /// increment without an equilibrium or whose stresses cannot be held.
 apps::ShearPath drive(const micro::Sample& source, int basis, double radius,
-                const coupling::RevMaterialParameters& params, double pressure, double final_shear,
-                int increments, double tolerance) {
+                      const coupling::RevMaterialParameters& params, double pressure,
+                      double final_shear, int increments, double tolerance) {
   apps::ShearPath out;
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -168,8 +178,7 @@ apps::ShearPath drive(const micro::Sample& source, int basis, double radius,
 /// One REV sheared as a DEM (coupling::RevFlow) at the inertial number `inertial`.
 apps::ShearPath drive_flow(const micro::Sample& source, int basis, double radius,
                            const coupling::RevMaterialParameters& params, double pressure,
-                           double final_shear, int increments, double inertial,
-                           double tolerance) {
+                           double final_shear, int increments, double inertial, double tolerance) {
   try {
     coupling::RevMaterialPoint point(source, basis, radius, params);
     // The servo's stiffness: d<T>11/dgamma11 and d<T>22/dgamma22 of the consolidated state.
@@ -197,7 +206,8 @@ apps::ShearPath drive_flow(const micro::Sample& source, int basis, double radius
 
 /// A periodic cell of `columns` x about as many grains of the specimen's kind (spacing,
 /// disorder, density, contact law; the packing's own random seed), consolidated to -p by the
-/// servo and then sheared as a DEM; strains from the consolidated cell.
+/// servo and then sheared as a DEM in simple shear (gamma12 alone); strains from the
+/// consolidated cell.
 apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std::uint64_t seed,
                            double final_shear, int increments, double inertial, double tolerance) {
   try {
@@ -222,6 +232,7 @@ apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std:
     control.tolerance = tolerance;
     control.settle_increments = 200;
     control.from_settled = true;
+    control.simple_shear = true;
     apps::shear_steps(final_shear, increments,
                       inertial / (cell.mean_diameter() * std::sqrt(bp.density / bp.pressure)),
                       cell.time_step(), control);
@@ -244,11 +255,11 @@ void report(long size, const std::string& label, const std::string& name,
     for (std::size_t i = 0; i < paths[b].gamma.size(); ++i)
       csv << size << ',' << label << ',' << b << ',' << ids[b] << ',' << i << ','
           << paths[b].gamma[i] << ',' << paths[b].normal_strain[i].first << ','
-          << paths[b].normal_strain[i].second << ',' << paths[b].eps_v(i) << ',' << paths[b].area_change[i] << ','
-          << paths[b].tau_ratio[i] << ',' << paths[b].normal_ratio[i].first << ','
-          << paths[b].normal_ratio[i].second << ',' << paths[b].ellipticity[i] << ','
-          << int(paths[b].flowing[i]) << ',' << int(paths[b].loose[i]) << ',' << final_shear
-          << '\n';
+          << paths[b].normal_strain[i].second << ',' << paths[b].eps_v(i) << ','
+          << paths[b].area_change[i] << ',' << paths[b].tau_ratio[i] << ','
+          << paths[b].normal_ratio[i].first << ',' << paths[b].normal_ratio[i].second << ','
+          << paths[b].ellipticity[i] << ',' << int(paths[b].flowing[i]) << ','
+          << int(paths[b].loose[i]) << ',' << final_shear << '\n';
   double seconds = 0;
   long evaluations = 0, loose = 0;
   for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -256,8 +267,7 @@ void report(long size, const std::string& label, const std::string& name,
     evaluations += paths[i].evaluations;
     loose += std::count(paths[i].loose.begin(), paths[i].loose.end(), true);
     if (paths[i].failed) {
-      std::cerr << "  point " << i << " (grain " << ids[i] << "): " << paths[i].failure
-                << '\n';
+      std::cerr << "  point " << i << " (grain " << ids[i] << "): " << paths[i].failure << '\n';
     }
   }
   // Per point: its peak tau / p and the shear there, and where it was lost. At the
@@ -266,8 +276,8 @@ void report(long size, const std::string& label, const std::string& name,
   for (const auto& path : paths) {
     if (path.gamma.empty())
       continue;
-    const auto k = std::max_element(path.tau_ratio.begin(), path.tau_ratio.end()) -
-                   path.tau_ratio.begin();
+    const auto k =
+        std::max_element(path.tau_ratio.begin(), path.tau_ratio.end()) - path.tau_ratio.begin();
     peak_tau.push_back(path.tau_ratio[k]);
     peak_gamma.push_back(path.gamma[k]);
     if (path.failed) {
@@ -283,8 +293,8 @@ void report(long size, const std::string& label, const std::string& name,
   };
   std::ostringstream row;
   row.precision(3);
-  row << name << ": " << paths.size() << " points; peak tau/p " << median(peak_tau)
-      << " at gamma " << median(peak_gamma) << " (medians); eps_v";
+  row << name << ": " << paths.size() << " points; peak tau/p " << median(peak_tau) << " at gamma "
+      << median(peak_gamma) << " (medians); eps_v";
   for (const double at : {0.1, 0.2, 0.3}) {
     double e = 0;
     int held = 0;

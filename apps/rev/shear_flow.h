@@ -1,7 +1,7 @@
 #pragma once
 /// @file shear_flow.h
 /// A body of grains sheared as a DEM at constant normal stress (rev_shear_study --dynamic and
-/// --periodic; docs/fe2.md, "Sheared as a DEM"): gamma12 = gamma21 grow at a constant rate, and
+/// --periodic; docs/fe2.md, "Sheared as a DEM"): the shear grows at a constant rate, and
 /// gamma11 and gamma22 follow the specimen's side-wall servo (micro/walls.h) until the normal
 /// stresses are -p. The body is an REV's flow (coupling::RevFlow) or a periodic cell
 /// (micro::PeriodicCell), behind the small adapters below.
@@ -42,6 +42,10 @@ struct ShearFlowControl {
   /// many times; then the strains are counted from there (settled = true) or from zero.
   int settle_increments = 1;
   bool from_settled = false;
+  /// The shear as gamma12 alone (simple shear, the cell's height kept by the servo: a periodic
+  /// cell stays wide enough at any shear) instead of gamma12 = gamma21 (a symmetric shear,
+  /// which an REV is asked by a macro model without spin, but which stretches a cell by e^g).
+  bool simple_shear = false;
   FlowServo servo;
 };
 
@@ -123,7 +127,8 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
                 std::clamp(integral(c) + v_p / control.servo.integral_steps, -v_max, v_max);
           r(c, c) = std::clamp(v_p + integral(c), -v_max, v_max);
         }
-        r(0, 1) = r(1, 0) = 0.5 * shear_rate;
+        r(0, 1) = control.simple_shear ? shear_rate : 0.5 * shear_rate;
+        r(1, 0) = control.simple_shear ? 0.0 : 0.5 * shear_rate;
         body.step(r);
         sum += body.stress();
       }

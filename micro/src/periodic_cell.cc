@@ -54,9 +54,16 @@ PeriodicCell::PeriodicCell(const Packing& packing, const PeriodicCellParameters&
   theta_.assign(n, 0.0);
   omega_.assign(n, 0.0);
   torque_.assign(n, 0.0);
+  need(params_.skin > 0, "skin must be > 0");
+  wraps_.assign(n, Vec2::Zero());
+  max_bound_ = *std::max_element(bound_.begin(), bound_.end());
+  skin_ = params_.skin * mean_diameter();
+  world_.resize(n);
+  normal_.resize(n);
   dt_ = params_.time_step > 0 ? params_.time_step
                               : params_.time_step_fraction * 0.1 * M_PI *
                                     std::sqrt(m_min / params_.contact.normal.stiffness);
+  build_pairs();
   forces();
 }
 
@@ -81,75 +88,103 @@ Vec2 PeriodicCell::momentum() const {
   return p;
 }
 
-void PeriodicCell::world_vertices(int g, Vec2 shift, std::vector<Vec2>& out) const {
-  const double c = std::cos(theta_[g]), s = std::sin(theta_[g]);
-  out.resize(body_[g].size());
-  for (std::size_t k = 0; k < body_[g].size(); ++k)
-    out[k] = x_[g] + shift + rotate(body_[g][k], c, s);
-}
-
-void PeriodicCell::forces() {
+void PeriodicCell::build_pairs() {
   const int n = size();
   const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
-  std::fill(f_.begin(), f_.end(), Vec2::Zero());
-  std::fill(torque_.begin(), torque_.end(), 0.0);
-  Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
-  Eigen::Vector2d stiff = Eigen::Vector2d::Zero();
-  int count = 0;
-  std::vector<Vec2> pi, pj, ni, nj;
-  double worst = 0;
-  int worst_grain = -1;
-  const NormalContactParameters& law = params_.contact.normal;
-  for (int i = 0; i < n; ++i) {
-    world_vertices(i, Vec2::Zero(), pi);
-    ni.resize(pi.size());
-    edge_normals({pi.data(), static_cast<int>(pi.size())}, ni.data());
+  pairs_.clear();
+  for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const Vec2 d = x_[j] - x_[i];
       const Vec2 s = h_inv * d;
       const Vec2 n0(-std::round(s.x()), -std::round(s.y()));
       for (int a = -1; a <= 1; ++a)
         for (int b = -1; b <= 1; ++b) {
-          const Vec2 shift = h * (n0 + Vec2(a, b));
-          const Vec2 l = d + shift; // from i to j's image
-          if (l.norm() >= bound_[i] + bound_[j])
-            continue;
-          world_vertices(j, shift, pj);
-          nj.resize(pj.size());
-          edge_normals({pj.data(), static_cast<int>(pj.size())}, nj.data());
-          const ConvexShape si{pi.data(), ni.data(), static_cast<int>(pi.size()), x_[i], bound_[i]};
-          const ConvexShape sj{pj.data(), nj.data(), static_cast<int>(pj.size()), x_[j] + shift,
-                               bound_[j]};
-          Overlap ov;
-          if (!convex_overlap(si, sj, l, ov))
-            continue;
-          // Velocities at the contact point, the affine field included.
-          const Vec2 ri = ov.centroid - x_[i], rj = ov.centroid - (x_[j] + shift);
-          const Vec2 vi = v_[i] + L_ * x_[i] + omega_[i] * perp(ri);
-          const Vec2 vj = v_[j] + L_ * (x_[j] + shift) + omega_[j] * perp(rj);
-          ContactState c;
-          c.area = ov.area;
-          c.chord_length = ov.chord_length;
-          c.l_c = law.characteristic_length(radius_[i], radius_[j]);
-          c.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
-          c.normal = ov.normal;
-          c.relative_velocity = vj - vi;
-          double spring = 0, k_n = 0;
-          const Vec2 fj = contact_force(params_.contact, c, dt_, spring, k_n);
-          f_[j] += fj;
-          f_[i] -= fj;
-          torque_[j] += cross(rj, fj);
-          torque_[i] -= cross(ri, fj);
-          lw += (-fj) * l.transpose(); // f_on_i (x_j' - x_i)
-          for (int k = 0; k < 2; ++k)
-            stiff(k) += k_n * std::pow(ov.normal(k) * l(k), 2);
-          ++count;
-          const double ratio = ov.area / (M_PI * std::pow(std::min(radius_[i], radius_[j]), 2));
-          if (ratio > worst) {
-            worst = ratio;
-            worst_grain = i;
-          }
+          const Vec2 m = n0 + Vec2(a, b);
+          if ((d + h * m).norm() < bound_[i] + bound_[j] + skin_)
+            pairs_.push_back({i, j, m - wraps_[j] + wraps_[i]});
         }
+    }
+  built_x_.resize(n);
+  for (int g = 0; g < n; ++g)
+    built_x_[g] = x_[g] + h * wraps_[g];
+  built_F_ = F_;
+}
+
+bool PeriodicCell::pairs_stale() const {
+  // A pair's branch vector l changes by (A - I) l_built + delta_j - delta_i, A = F F_built^-1
+  // and delta the non-affine motion of the unwrapped centres since the build; a pair left out
+  // had |l_built| >= R_i + R_j + skin, so none can touch while
+  // 2 max |delta| + |A - I| (2 R_max + skin) < skin.
+  const Eigen::Matrix2d A = F_ * built_F_.inverse();
+  const Eigen::Matrix2d h = periods();
+  double delta = 0;
+  for (int g = 0; g < size(); ++g)
+    delta = std::max(delta, (x_[g] + h * wraps_[g] - A * built_x_[g]).norm());
+  const double affine = (A - Eigen::Matrix2d::Identity()).norm(); // Frobenius >= spectral
+  return 2 * delta + affine * (2 * max_bound_ + skin_) >= skin_;
+}
+
+void PeriodicCell::forces() {
+  const int n = size();
+  const Eigen::Matrix2d h = periods();
+  for (int g = 0; g < n; ++g) {
+    const double c = std::cos(theta_[g]), s = std::sin(theta_[g]);
+    world_[g].resize(body_[g].size());
+    for (std::size_t k = 0; k < body_[g].size(); ++k)
+      world_[g][k] = x_[g] + rotate(body_[g][k], c, s);
+    normal_[g].resize(world_[g].size());
+    edge_normals({world_[g].data(), static_cast<int>(world_[g].size())}, normal_[g].data());
+  }
+  std::fill(f_.begin(), f_.end(), Vec2::Zero());
+  std::fill(torque_.begin(), torque_.end(), 0.0);
+  Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d stiff = Eigen::Vector2d::Zero();
+  int count = 0;
+  std::vector<Vec2> pj;
+  double worst = 0;
+  int worst_grain = -1;
+  const NormalContactParameters& law = params_.contact.normal;
+  for (const Pair& pair : pairs_) {
+    const int i = pair.i, j = pair.j;
+    const Vec2 shift = h * (pair.n + wraps_[j] - wraps_[i]);
+    const Vec2 l = x_[j] + shift - x_[i]; // from i to j's image
+    if (l.norm() >= bound_[i] + bound_[j])
+      continue;
+    pj.resize(world_[j].size());
+    for (std::size_t k = 0; k < pj.size(); ++k)
+      pj[k] = world_[j][k] + shift;
+    const ConvexShape si{world_[i].data(), normal_[i].data(), static_cast<int>(world_[i].size()),
+                         x_[i], bound_[i]};
+    const ConvexShape sj{pj.data(), normal_[j].data(), static_cast<int>(pj.size()), x_[j] + shift,
+                         bound_[j]};
+    Overlap ov;
+    if (!convex_overlap(si, sj, l, ov))
+      continue;
+    // Velocities at the contact point, the affine field included.
+    const Vec2 ri = ov.centroid - x_[i], rj = ov.centroid - (x_[j] + shift);
+    const Vec2 vi = v_[i] + L_ * x_[i] + omega_[i] * perp(ri);
+    const Vec2 vj = v_[j] + L_ * (x_[j] + shift) + omega_[j] * perp(rj);
+    ContactState c;
+    c.area = ov.area;
+    c.chord_length = ov.chord_length;
+    c.l_c = law.characteristic_length(radius_[i], radius_[j]);
+    c.m_eff = mass_[i] * mass_[j] / (mass_[i] + mass_[j]);
+    c.normal = ov.normal;
+    c.relative_velocity = vj - vi;
+    double spring = 0, k_n = 0;
+    const Vec2 fj = contact_force(params_.contact, c, dt_, spring, k_n);
+    f_[j] += fj;
+    f_[i] -= fj;
+    torque_[j] += cross(rj, fj);
+    torque_[i] -= cross(ri, fj);
+    lw += (-fj) * l.transpose(); // f_on_i (x_j' - x_i)
+    for (int k = 0; k < 2; ++k)
+      stiff(k) += k_n * std::pow(ov.normal(k) * l(k), 2);
+    ++count;
+    const double ratio = ov.area / (M_PI * std::pow(std::min(radius_[i], radius_[j]), 2));
+    if (ratio > worst) {
+      worst = ratio;
+      worst_grain = i;
     }
   }
   const double area = std::abs(h.determinant());
@@ -174,8 +209,12 @@ void PeriodicCell::step() {
   const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
   for (int g = 0; g < n; ++g) {
     const Vec2 s = h_inv * x_[g];
-    x_[g] = h * Vec2(s.x() - std::floor(s.x()), s.y() - std::floor(s.y()));
+    const Vec2 w(std::floor(s.x()), std::floor(s.y()));
+    x_[g] = h * (s - w);
+    wraps_[g] += w;
   }
+  if (pairs_stale())
+    build_pairs();
   forces();
   for (int g = 0; g < n; ++g) {
     v_[g] += 0.5 * dt_ * f_[g] / mass_[g];

@@ -143,6 +143,14 @@ add_test(NAME app.rev_shear_study.dynamic_tiny_run
          COMMAND bash -c "$0 --input $1 --sizes 3 --constraints P,T --count 4 --final 0.05 --increments 5 --dynamic 2.5e-3 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 2e-2"
                  $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear_dynamic.csv
                  ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
+# Periodic cells of the tiny run's grains (--periodic), consolidated to -p and sheared as a DEM:
+# the same checks.
+add_test(NAME app.rev_shear_study.periodic_tiny_run
+         COMMAND bash -c "$0 --input $1 --periodic 6 --count 2 --final 0.05 --increments 5 --dynamic 2.5e-3 --threads 1 --output $2 && ${Python3_EXECUTABLE} $3 $2 2e-2"
+                 $<TARGET_FILE:rev_shear_study> ${work}/out_tiny ${work}/tiny_shear_periodic.csv
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_rev_shear.py)
+add_test(NAME app.rev_shear_study.refuses.periodic_without_dynamic
+         COMMAND ${expect} "--periodic needs --dynamic" 1 $<TARGET_FILE:rev_shear_study> --periodic 8)
 add_test(NAME app.rev_shear_study.refuses.dynamic_with_flow
          COMMAND ${expect} "exclude each other" 1 $<TARGET_FILE:rev_shear_study> --dynamic 1e-3 --flow 10)
 add_test(NAME app.rev_shear_study.refuses.bad_inertial_number
@@ -167,5 +175,6 @@ add_test(NAME app.rev_constraint_study.refuses.bad_constraint
          COMMAND ${expect} "--constraints lists D, P and/or T" 1
                  $<TARGET_FILE:rev_constraint_study> --constraints P,X)
 set_tests_properties(app.rev_shear_study.tiny_run app.rev_shear_study.dynamic_tiny_run
+                     app.rev_shear_study.periodic_tiny_run
                      app.dem_local_strain.tiny_run
                      app.rev_constraint_study.tiny_run PROPERTIES FIXTURES_REQUIRED dem_tiny_run)

@@ -4,10 +4,10 @@
 // stress that equals the work the cell's deformation does on it; a cell too small or a box
 // packing is refused.
 #include <cmath>
-#include <cstdio>
 #include <cosmic/micro/packing.h>
 #include <cosmic/micro/periodic_cell.h>
 #include <cosmic/micro/polygon.h>
+#include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
 #include <stdexcept>
@@ -110,11 +110,41 @@ TEST(PeriodicCell, CompressedAndSettledItCarriesASymmetricNearlyIsotropicStress)
   for (int s = 0; s < 10000; ++s)
     cell.step();
   const Eigen::Matrix2d T = cell.stress();
-  std::printf("T = %g %g %g %g Pa, kinetic %g\n", T(0, 0), T(0, 1), T(1, 0), T(1, 1), cell.kinetic_energy());
+  std::printf("T = %g %g %g %g Pa, kinetic %g\n", T(0, 0), T(0, 1), T(1, 0), T(1, 1),
+              cell.kinetic_energy());
   const double p = -0.5 * T.trace();
   EXPECT_GT(p, 1e4) << T;
   EXPECT_LT(std::abs(T(0, 1) - T(1, 0)), 1e-3 * p) << T; // moment balance
   EXPECT_LT(std::abs(T(0, 0) - T(1, 1)), 0.2 * p) << T;  // nearly isotropic
   EXPECT_LT(cell.kinetic_energy(), 1e-6 * p * cell.area());
   EXPECT_NEAR(cell.strain().trace(), 2 * (std::exp(-0.02) - 1), 1e-6);
+}
+
+TEST(PeriodicCell, ItsVerletListMissesNoContactUnderLargeShear) {
+  // The same cell with a thin skin (frequent rebuilds, grains wrapping across the period as the
+  // cell shears by 0.3) and with a skin wider than the cell (every pair and image listed once
+  // and for all): the same motion and stress to round-off.
+  PeriodicCellParameters thin = cell_parameters(), wide = cell_parameters();
+  thin.skin = 0.05;
+  wide.skin = 12;
+  const Packing k = periodic_voronoi_packing(eight_by_eight());
+  PeriodicCell a(k, thin), b(k, wide);
+  const int steps = 6000;
+  const double dt = a.time_step();
+  Eigen::Matrix2d L;
+  L << 0.005, 0.15, 0.15, -0.015;
+  L /= steps * dt;
+  a.set_velocity_gradient(L);
+  b.set_velocity_gradient(L);
+  for (int s = 0; s < steps; ++s) {
+    a.step();
+    b.step();
+  }
+  ASSERT_GT(a.contacts(), 100);
+  EXPECT_EQ(a.contacts(), b.contacts());
+  EXPECT_LT((a.stress() - b.stress()).norm(), 1e-9 * b.stress().norm());
+  double apart = 0;
+  for (int g = 0; g < a.size(); ++g)
+    apart = std::max(apart, (a.position(g) - b.position(g)).norm());
+  EXPECT_LT(apart, 1e-9 * a.mean_diameter());
 }

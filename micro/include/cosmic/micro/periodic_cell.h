@@ -12,9 +12,11 @@
 ///   cosmic::coupling (gamma_ij = du_i / dX_j).
 /// - Grains: centres x in the cell (wrapped into it), rotations theta, and the fluctuating
 ///   velocities v~ = v - L x, omega. Grain j's image shifted by h n (n integer) meets grain i
-///   where their polygons overlap; every pair is tested with the image nearest in the cell's
-///   fractional coordinates and its eight neighbours (exact while the cell is at least twice as
-///   wide as the largest grain along each period, sheared or not).
+///   where their polygons overlap. The candidate pairs are a Verlet list: every pair with the
+///   image nearest in the cell's fractional coordinates and its eight neighbours, kept if their
+///   bounding circles come within the skin, rebuilt before a pair left out could touch (exact
+///   while the cell is at least twice as wide as the largest grain plus the skin along each
+///   period, sheared or not).
 /// - Contact law: the specimen's (contact_law.h), normal forces only, with its dampers; the
 ///   relative velocity includes the affine part L (x_j + h n - x_i).
 /// - Integration: velocity Verlet on (x, theta) with the fluctuating velocities; each step the
@@ -37,8 +39,11 @@ struct PeriodicCellParameters {
   double density = 2650;     ///< grain density [kg/m^3], > 0
   /// dt [s]; 0: time_step_fraction times 0.1 pi sqrt(m_min / E), as the specimen's.
   double time_step = 0;
-  double time_step_fraction = 0.25;  ///< (0, 1]
-  double max_overlap_ratio = 0.2;    ///< blow-up: overlap area over the smaller grain's above this
+  double time_step_fraction = 0.25; ///< (0, 1]
+  double max_overlap_ratio = 0.2;   ///< blow-up: overlap area over the smaller grain's above this
+  /// Verlet-list skin in mean grain diameters, > 0: candidate pairs are those whose bounding
+  /// circles come within it; the list is rebuilt before a pair outside it could touch.
+  double skin = 0.2;
 };
 
 class PeriodicCell {
@@ -79,14 +84,29 @@ public:
 
 private:
   void forces(); ///< contact forces, moments, stress and stiffness at the current state
-  void world_vertices(int g, Vec2 shift, std::vector<Vec2>& out) const;
+  /// The candidate pairs (i, j, image n) whose bounding circles are within the skin, by testing
+  /// every pair with the image nearest in fractional coordinates and its eight neighbours.
+  void build_pairs();
+  /// Whether a pair outside the list could touch now (the bound of the rebuild).
+  bool pairs_stale() const;
+  /// n in units of the periods, unwrapped: grain g's centre has been wrapped by wraps_[g].
+  struct Pair {
+    int i, j;
+    Vec2 n; ///< j's image is x_j + h (n + wraps_j - wraps_i)
+  };
 
   PeriodicCellParameters params_;
   Eigen::Matrix2d h0_, F_ = Eigen::Matrix2d::Identity(), L_ = Eigen::Matrix2d::Zero();
-  std::vector<std::vector<Vec2>> body_;        ///< vertices about the centroid, body frame
+  std::vector<std::vector<Vec2>> body_;                 ///< vertices about the centroid, body frame
   std::vector<double> mass_, inertia_, radius_, bound_; ///< equal-area and bounding radii
-  std::vector<Vec2> x_, v_, f_;                ///< centres, fluctuating velocities, forces
+  std::vector<Vec2> x_, v_, f_;                         ///< centres, fluctuating velocities, forces
   std::vector<double> theta_, omega_, torque_;
+  std::vector<std::vector<Vec2>> world_, normal_; ///< world vertices and edge normals, per step
+  std::vector<Vec2> wraps_;                       ///< periods each centre has been wrapped by
+  std::vector<Pair> pairs_;
+  std::vector<Vec2> built_x_; ///< unwrapped centres at the last build
+  Eigen::Matrix2d built_F_ = Eigen::Matrix2d::Identity();
+  double skin_ = 0, max_bound_ = 0;
   Eigen::Matrix2d stress_ = Eigen::Matrix2d::Zero();
   Eigen::Vector2d stiffness_ = Eigen::Vector2d::Zero();
   int contacts_ = 0;
