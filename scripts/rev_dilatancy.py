@@ -4,7 +4,8 @@
 Usage: rev_dilatancy.py [-o PNG] [--dem LOCAL_CSV[=LABEL] ...] SHEAR_CSV[=LABEL] ...
 
 SHEAR_CSV is a rev_shear_study table (one row per size, constraint, point and increment held:
-shear gamma12 = gamma21 = gamma / 2 at constant normal stress p); LOCAL_CSV a dem_local_strain
+REVs sheared by gamma12 = gamma21 = gamma / 2, periodic cells by gamma12 = gamma, at constant
+normal stress p); LOCAL_CSV a dem_local_strain
 table (eps_v and shear of every grain's neighbourhood between the consolidated state and a
 snapshot); a LABEL names the table's curves (e.g. "static", "flow"). Draws, per table, REV size
 and constraint, the mean eps_v over the points still held and
@@ -48,7 +49,7 @@ def rev_groups(table):
 
 def rev_curve(rows):
     """The mean invariant shear and mean volume change per increment over the points held
-    there, [(shear, volume change, gamma) at each point's end], the points and G of one size and
+    there, [(shear, volume change, lost) at each point's end], the points and G of one size and
     constraint."""
     shear = invariant_shear(rows)
     # Per increment (a cell's shear differs a little from point to point).
@@ -59,7 +60,10 @@ def rev_curve(rows):
     for p in np.unique(rows["point"]):
         mine = np.nonzero(rows["point"] == p)[0]
         last = mine[np.argmax(rows["increment"][mine])]
-        ends.append((shear[last], rows[VOLUME][last], rows["gamma"][last]))
+        # Lost: the table's mark, or (older tables) a last shear below the path's final one.
+        lost = bool(rows["lost"][last]) if "lost" in rows.dtype.names else \
+            rows["gamma"][last] < rows["final"][last] - 1e-12
+        ends.append((shear[last], rows[VOLUME][last], lost))
     return mean_shear, mean, ends, len(ends), rows["final"].max()
 
 
@@ -146,7 +150,7 @@ def main(argv):
         print(f"DEM {label:<24.24s} {cells}")
     print(f"points lost: median shear and {what} there (of the points)")
     for key, (_, (g, ev, ends, n, final)) in curves.items():
-        lost = [e for e in ends if e[2] < final - 1e-12]
+        lost = [e for e in ends if e[2]]
         if lost:
             gl, el = np.median([e[0] for e in lost]), np.median([e[1] for e in lost])
             print(f"{name(*key)}: {len(lost)} of {n} lost, median at shear {gl:.2f}, "
@@ -157,7 +161,7 @@ def main(argv):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for key, (_, (g, ev, ends, n, final)) in curves.items():
         line = ax.plot(g, 100 * ev, label=f"{name(*key)} ({n} points), mean")[0]
-        ends = np.array([e for e in ends if e[2] < final - 1e-12] or [(np.nan, np.nan, 0)])
+        ends = np.array([e[:2] for e in ends if e[2]] or [(np.nan, np.nan)])
         ax.plot(ends[:, 0], 100 * ends[:, 1], "x", color=line.get_color(), ms=5)
     for label, (c, ev, _), _ in dems:
         ax.plot(c, 100 * ev, "o--", ms=3, label=f"DEM neighbourhoods, {label}")

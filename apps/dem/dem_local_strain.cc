@@ -13,7 +13,7 @@
 // g = 2 sqrt(((H11 - H22) / 2)^2 + ((H12 + H21) / 2)^2). Writes FILE (default
 // DIR/local_strain_K.csv: x, y, eps_v, shear, H and the area change J - 1 per grain) and prints, in
 // bins of the shear, the neighbourhoods' count and their mean and largest eps_v: the DEM's own
-// dilatancy, which the REVs' simple-shear paths (rev_shear_study) can be set beside.
+// dilatancy, which the REVs' and cells' paths at constant p (rev_shear_study) can be set beside.
 #include "cli.h"
 #include "local_strain.h"
 #include "options.h"

@@ -22,13 +22,13 @@
 // increment where the control cannot hold -p, or where the REV has no equilibrium at a trial
 // strain. Writes FILE (default DIR/../rev_shear.csv): one row per size, constraint, point and
 // increment held, with its strains, stresses, ellipticity indicator, whether the bounded flow
-// answered and whether it was held loosely, and the path's final shear G (a point whose last
-// row is below it was lost there). Prints per point where it was lost and why (stderr), and per
-// size and constraint: the median peak tau / p and its shear, eps_v at gamma = 0.1, 0.2 and 0.3
-// over the points held there (their count in brackets), the points lost with the median shear
-// and eps_v there, and the cost per evaluation. With --flow F an REV without an acceptable
-// static state answers by F descent evaluations from the predictor, as in fe2_biaxial (Flow
-// iterations; docs/method.md 6.4).
+// answered and whether it was held loosely, the path's final shear G, and whether the point was
+// lost after this row. Prints per point where it was lost and why (stderr), and per size and
+// constraint: the median peak tau / p and its shear, the area change J - 1 at gamma = 0.1, 0.2
+// and 0.3 over the points whose path reaches them (their count in brackets), the points lost
+// with the median shear and J - 1 there, and the cost per evaluation. With --flow F an REV without
+// an acceptable static state answers by F descent evaluations from the predictor, as in fe2_biaxial
+// (Flow iterations; docs/method.md 6.4).
 //
 // With --dynamic I each REV is sheared as a DEM instead (coupling::RevFlow, docs/method.md 6.6):
 // the same grains under the same constraint, gamma12 = gamma21 at the rate of the inertial
@@ -43,12 +43,13 @@
 // With --periodic N (and --dynamic I) the bodies are K periodic cells (micro::PeriodicCell,
 // docs/method.md 2.7) of N columns and about as many rows of grains of the specimen's kind (its
 // lattice spacing, disorder, density and contact law; random seeds 1..K), consolidated to -p by
-// the same servo and then sheared as a DEM in simple shear (gamma12 alone, the cell's height
-// kept by the servo), strains from the consolidated cell. A cell has no frame to lose: its
-// grains touch their neighbours' images across the period.
+// the same servo and then sheared as a DEM in simple shear (gamma12 alone, as the DEM's band is
+// sheared nearly simply; the servo holds T11 = T22 = -p), strains from the consolidated cell. A
+// cell has no frame to lose: its grains touch their neighbours' images across the period.
 //
 // Every table row also has the area change J - 1 = det(I + gamma) - 1, which the trace eps_v
-// exceeds by gamma12 gamma21 - gamma11 gamma22 (g^2 / 4 under a symmetric shear g).
+// exceeds by gamma12 gamma21 - gamma11 gamma22 (g^2 / 4 - gamma11 gamma22 under a symmetric
+// shear g).
 #include "cli.h"
 #include "options.h"
 #include "rev_study_options.h"
@@ -259,7 +260,8 @@ void report(long size, const std::string& label, const std::string& name,
           << paths[b].area_change[i] << ',' << paths[b].tau_ratio[i] << ','
           << paths[b].normal_ratio[i].first << ',' << paths[b].normal_ratio[i].second << ','
           << paths[b].ellipticity[i] << ',' << int(paths[b].flowing[i]) << ','
-          << int(paths[b].loose[i]) << ',' << final_shear << '\n';
+          << int(paths[b].loose[i]) << ',' << final_shear << ','
+          << int(paths[b].failed && i + 1 == paths[b].gamma.size()) << '\n';
   double seconds = 0;
   long evaluations = 0, loose = 0;
   for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -271,7 +273,9 @@ void report(long size, const std::string& label, const std::string& name,
     }
   }
   // Per point: its peak tau / p and the shear there, and where it was lost. At the
-  // shears of the table: eps_v over the points held there, and how many.
+  // shears of the table: the area change J - 1 over the points whose path reaches them (each
+  // interpolated on its own path: a cell's shear is not exactly a multiple of the increment's),
+  // and how many.
   std::vector<double> peak_tau, peak_gamma, lost_gamma, lost_ev;
   for (const auto& path : paths) {
     if (path.gamma.empty())
@@ -282,7 +286,7 @@ void report(long size, const std::string& label, const std::string& name,
     peak_gamma.push_back(path.gamma[k]);
     if (path.failed) {
       lost_gamma.push_back(path.gamma.back());
-      lost_ev.push_back(path.eps_v(path.gamma.size() - 1));
+      lost_ev.push_back(path.area_change.back());
     }
   }
   const auto median = [](std::vector<double> v) {
@@ -294,23 +298,24 @@ void report(long size, const std::string& label, const std::string& name,
   std::ostringstream row;
   row.precision(3);
   row << name << ": " << paths.size() << " points; peak tau/p " << median(peak_tau) << " at gamma "
-      << median(peak_gamma) << " (medians); eps_v";
+      << median(peak_gamma) << " (medians); J-1";
   for (const double at : {0.1, 0.2, 0.3}) {
     double e = 0;
     int held = 0;
     for (const auto& path : paths)
-      for (std::size_t i = 0; i < path.gamma.size(); ++i)
-        if (std::abs(path.gamma[i] - at) < 1e-9) {
-          e += path.eps_v(i);
+      for (std::size_t i = 1; i < path.gamma.size(); ++i)
+        if (path.gamma[i - 1] < at && path.gamma[i] >= at - 1e-9) {
+          const double w = (at - path.gamma[i - 1]) / (path.gamma[i] - path.gamma[i - 1]);
+          e += (1 - w) * path.area_change[i - 1] + w * path.area_change[i];
           ++held;
+          break;
         }
     if (held > 0)
       row << " " << 100 * e / held << " % at " << at << " (" << held << ")";
   }
   row << "; " << lost_gamma.size() << " lost";
   if (!lost_gamma.empty())
-    row << " at a median gamma " << median(lost_gamma) << ", eps_v " << 100 * median(lost_ev)
-        << " %";
+    row << " at a median gamma " << median(lost_gamma) << ", J-1 " << 100 * median(lost_ev) << " %";
   row << "; " << loose << " increments held within 5 tolerances; "
       << (dem ? 1e6 : 1e3) * seconds / std::max(1L, evaluations)
       << (dem ? " us/DEM step" : " ms/evaluation");
@@ -372,7 +377,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot write " + o.output);
     csv << "size,constraint,point,grain,increment,gamma,gamma11,gamma22,eps_v,area_change,"
            "tau_over_p,"
-           "T11_over_p,T22_over_p,ellipticity,flowing,loose,final\n";
+           "T11_over_p,T22_over_p,ellipticity,flowing,loose,final,lost\n";
     std::printf("Shear at <T>11 = <T>22 = -p = %.0f kPa, to gamma = %.2f in %ld increments%s\n",
                 -p / 1e3, final_shear, increments,
                 inertial > 0 ? (", as a DEM at the inertial number " + dynamic).c_str() : "");

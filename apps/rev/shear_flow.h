@@ -38,13 +38,15 @@ struct ShearFlowControl {
   long steps = 1;      ///< DEM steps per increment
   int increments = 1;
   double tolerance = 1e-2; ///< an increment's mean stress misses -p by at most 5 of these
-  /// Increment 0 (no shear) is repeated until its mean is within the tolerance, at most this
-  /// many times; then the strains are counted from there (settled = true) or from zero.
+  /// Increment 0 (no shear) runs until its mean is within the tolerance, at most this many
+  /// times (the path fails if it is not by then; 1: once, whatever its mean); the strains count
+  /// from its end (from_settled) or from zero.
   int settle_increments = 1;
   bool from_settled = false;
-  /// The shear as gamma12 alone (simple shear, the cell's height kept by the servo: a periodic
-  /// cell stays wide enough at any shear) instead of gamma12 = gamma21 (a symmetric shear,
-  /// which an REV is asked by a macro model without spin, but which stretches a cell by e^g).
+  /// The shear as gamma12 alone (a simple shear, as the DEM's band is sheared nearly simply;
+  /// the servo holds T22 = -p across the sheared layers) instead of gamma12 = gamma21 (the
+  /// symmetric shear a macro model without spin asks an REV, whose principal stretches
+  /// e^(+-g/2) elongate a cell).
   bool simple_shear = false;
   FlowServo servo;
 };
@@ -99,12 +101,12 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
     return Eigen::Matrix2d((Eigen::Matrix2d::Identity() + body.strain()) * F0_inv -
                            Eigen::Matrix2d::Identity());
   };
-  const auto record = [&](const Eigen::Matrix2d& T) {
+  const auto record = [&](const Eigen::Matrix2d& T, bool loose) {
     const Eigen::Matrix2d g = relative();
     out.gamma.push_back(g(0, 1) + g(1, 0));
     out.normal_strain.emplace_back(g(0, 0), g(1, 1));
     out.area_change.push_back((Eigen::Matrix2d::Identity() + g).determinant() - 1);
-    out.loose.push_back(false);
+    out.loose.push_back(loose);
     out.tau_ratio.push_back(0.5 * (T(0, 1) + T(1, 0)) / p);
     out.normal_ratio.emplace_back(T(0, 0) / p, T(1, 1) / p);
     out.flowing.push_back(true);
@@ -135,9 +137,15 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
       out.evaluations += control.steps;
       const Eigen::Matrix2d mean = sum / control.steps;
       const double miss = std::max(std::abs(mean(0, 0) + p), std::abs(mean(1, 1) + p));
-      if (i == 0 && miss > control.tolerance * p && ++settled < control.settle_increments) {
-        --i; // settle on
-        continue;
+      if (i == 0 && miss > control.tolerance * p && control.settle_increments > 1) {
+        if (++settled < control.settle_increments) {
+          --i; // settle on
+          continue;
+        }
+        std::ostringstream m;
+        m << "not settled at -p in " << control.settle_increments << " increments (off by "
+          << 100 * miss / p << " % of p)";
+        throw std::runtime_error(m.str());
       }
       if (i == 0 && control.from_settled)
         F0_inv = (Eigen::Matrix2d::Identity() + body.strain()).inverse();
@@ -153,7 +161,7 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
           m << "; eps_v was " << 100 * out.eps_v(out.gamma.size() - 1) << " %";
         throw std::runtime_error(m.str());
       }
-      record(mean);
+      record(mean, i > 0 && miss > control.tolerance * p); // held within 5 tolerances only
     }
   } catch (const std::exception& e) {
     out.failed = true;

@@ -14,7 +14,8 @@ namespace cosmic::apps {
 struct ShearPath {
   std::vector<double> gamma, tau_ratio, ellipticity;
   /// J - 1 = det(I + gamma) - 1: the area change at finite strain. The trace gamma11 + gamma22
-  /// (eps_v) exceeds it by gamma12 gamma21 - gamma11 gamma22, g^2 / 4 under a symmetric shear g.
+  /// (eps_v) exceeds it by gamma12 gamma21 - gamma11 gamma22 (g^2 / 4 - gamma11 gamma22 under a
+  /// symmetric shear g).
   std::vector<double> area_change;
   std::vector<std::pair<double, double>> normal_ratio; ///< <T>11 / p, <T>22 / p as held
   std::vector<bool> flowing; ///< the answer was a flow (--flow, --dynamic), not an equilibrium

@@ -55,6 +55,7 @@ PeriodicCell::PeriodicCell(const Packing& packing, const PeriodicCellParameters&
   omega_.assign(n, 0.0);
   torque_.assign(n, 0.0);
   need(params_.skin > 0, "skin must be > 0");
+  need(params_.contact.normal.stiffness > 0, "the normal stiffness must be > 0");
   wraps_.assign(n, Vec2::Zero());
   max_bound_ = *std::max_element(bound_.begin(), bound_.end());
   skin_ = params_.skin * mean_diameter();
@@ -91,6 +92,16 @@ Vec2 PeriodicCell::momentum() const {
 void PeriodicCell::build_pairs() {
   const int n = size();
   const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
+  // The nine images searched hold every image within 2 R_max + skin while the cell is at least
+  // that wide over 1.5 along each period (its width across period k: area / |other period|);
+  // an image outside them is at least 1.5 widths away.
+  const double area = std::abs(h.determinant());
+  const double width = std::min(area / h.col(1).norm(), area / h.col(0).norm());
+  if (!(1.5 * width > 2 * max_bound_ + skin_))
+    throw std::runtime_error("PeriodicCell: the cell has become too thin for its pair search (" +
+                             std::to_string(width) + " m across, the grains need " +
+                             std::to_string((2 * max_bound_ + skin_) / 1.5) + " m)");
+  ++rebuilds_;
   pairs_.clear();
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
@@ -212,6 +223,7 @@ void PeriodicCell::step() {
     const Vec2 w(std::floor(s.x()), std::floor(s.y()));
     x_[g] = h * (s - w);
     wraps_[g] += w;
+    wrapped_ += static_cast<std::int64_t>(std::abs(w.x()) + std::abs(w.y()));
   }
   if (pairs_stale())
     build_pairs();

@@ -1,4 +1,4 @@
-// The flowing REV (coupling::RevFlow, docs/method.md section 6.5) on the central REV_5 of the
+// The flowing REV (coupling::RevFlow, docs/method.md section 6.6) on the central REV_5 of the
 // relaxed packing, under D, P and T: a Newton equilibrium left at rest stays where it is; the
 // boundary constraints hold to round-off while the kinematics change; and driven slowly to a
 // small strain, then left to settle, the dynamics arrive at the static solver's equilibrium

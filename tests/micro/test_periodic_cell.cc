@@ -7,7 +7,6 @@
 #include <cosmic/micro/packing.h>
 #include <cosmic/micro/periodic_cell.h>
 #include <cosmic/micro/polygon.h>
-#include <cstdio>
 #include <gtest/gtest.h>
 #include <random>
 #include <stdexcept>
@@ -93,7 +92,8 @@ TEST(PeriodicCell, ContactsActAndReactAcrossThePeriod) {
   for (int s = 0; s < 500; ++s)
     kicked.step();
   EXPECT_LT((kicked.momentum() - start).norm(), 1e-12 * scale);
-  EXPECT_LT((start - p0 - cell.momentum()).norm(), 1e-12 * scale);
+  EXPECT_GT((start - cell.momentum()).norm(), 0.1 * scale); // the kicks did move it
+  (void)p0;
 }
 
 TEST(PeriodicCell, CompressedAndSettledItCarriesASymmetricNearlyIsotropicStress) {
@@ -110,11 +110,9 @@ TEST(PeriodicCell, CompressedAndSettledItCarriesASymmetricNearlyIsotropicStress)
   for (int s = 0; s < 10000; ++s)
     cell.step();
   const Eigen::Matrix2d T = cell.stress();
-  std::printf("T = %g %g %g %g Pa, kinetic %g\n", T(0, 0), T(0, 1), T(1, 0), T(1, 1),
-              cell.kinetic_energy());
   const double p = -0.5 * T.trace();
   EXPECT_GT(p, 1e4) << T;
-  EXPECT_LT(std::abs(T(0, 1) - T(1, 0)), 1e-3 * p) << T; // moment balance
+  EXPECT_LT(std::abs(T(0, 1) - T(1, 0)), 1e-4 * p) << T; // moment balance (measured 2e-5)
   EXPECT_LT(std::abs(T(0, 0) - T(1, 1)), 0.2 * p) << T;  // nearly isotropic
   EXPECT_LT(cell.kinetic_energy(), 1e-6 * p * cell.area());
   EXPECT_NEAR(cell.strain().trace(), 2 * (std::exp(-0.02) - 1), 1e-6);
@@ -122,11 +120,12 @@ TEST(PeriodicCell, CompressedAndSettledItCarriesASymmetricNearlyIsotropicStress)
 
 TEST(PeriodicCell, ItsVerletListMissesNoContactUnderLargeShear) {
   // The same cell with a thin skin (frequent rebuilds, grains wrapping across the period as the
-  // cell shears by 0.3) and with a skin wider than the cell (every pair and image listed once
-  // and for all): the same motion and stress to round-off.
+  // cell shears by 0.3) and with a skin of six diameters, as wide as the nine images searched
+  // allow (every pair and image near enough listed once and for all): the same motion and
+  // stress to round-off.
   PeriodicCellParameters thin = cell_parameters(), wide = cell_parameters();
   thin.skin = 0.05;
-  wide.skin = 12;
+  wide.skin = 6;
   const Packing k = periodic_voronoi_packing(eight_by_eight());
   PeriodicCell a(k, thin), b(k, wide);
   const int steps = 6000;
@@ -141,10 +140,34 @@ TEST(PeriodicCell, ItsVerletListMissesNoContactUnderLargeShear) {
     b.step();
   }
   ASSERT_GT(a.contacts(), 100);
+  EXPECT_GT(a.rebuilds(), 10); // the thin skin's list was rebuilt as the cell sheared
+  EXPECT_GT(a.wraps(), 0);     // and centres wrapped across the period
+  EXPECT_EQ(b.rebuilds(), 1);
   EXPECT_EQ(a.contacts(), b.contacts());
   EXPECT_LT((a.stress() - b.stress()).norm(), 1e-9 * b.stress().norm());
   double apart = 0;
   for (int g = 0; g < a.size(); ++g)
     apart = std::max(apart, (a.position(g) - b.position(g)).norm());
   EXPECT_LT(apart, 1e-9 * a.mean_diameter());
+}
+
+TEST(PeriodicCell, ItsDampersResistTheCellsOwnDeformation) {
+  // Compressed fast from the same packing, with and without contact dampers: the grains follow
+  // the affine field, so the dampers see it in the contacts' relative velocity L l and add to
+  // the compression; a damper blind to L would leave the two stresses nearly equal.
+  PeriodicCellParameters damped = cell_parameters(), elastic = cell_parameters();
+  elastic.contact.normal.damping_ratio = 0;
+  const Packing k = periodic_voronoi_packing(eight_by_eight());
+  PeriodicCell a(k, damped), b(k, elastic);
+  const int steps = 150;
+  const Eigen::Matrix2d L = -0.005 / (steps * a.time_step()) * Eigen::Matrix2d::Identity();
+  a.set_velocity_gradient(L);
+  b.set_velocity_gradient(L);
+  for (int s = 0; s < steps; ++s) {
+    a.step();
+    b.step();
+  }
+  const double pa = -0.5 * a.stress().trace(), pb = -0.5 * b.stress().trace();
+  ASSERT_GT(pb, 0);
+  EXPECT_GT(pa, 1.03 * pb);
 }

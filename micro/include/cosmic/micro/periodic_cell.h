@@ -14,9 +14,12 @@
 ///   velocities v~ = v - L x, omega. Grain j's image shifted by h n (n integer) meets grain i
 ///   where their polygons overlap. The candidate pairs are a Verlet list: every pair with the
 ///   image nearest in the cell's fractional coordinates and its eight neighbours, kept if their
-///   bounding circles come within the skin, rebuilt before a pair left out could touch (exact
-///   while the cell is at least twice as wide as the largest grain plus the skin along each
-///   period, sheared or not).
+///   bounding circles come within the skin, rebuilt before a pair left out could touch. The nine
+///   images hold every one that can touch while the cell's width across each period is more
+///   than (2 R_max + skin) / 1.5; a build refuses a thinner cell (std::runtime_error). Under a
+///   simple shear gamma12 the width across the sheared period is W / sqrt(1 + gamma12^2).
+/// - Equations of motion: m dv~/dt = f and I domega/dt = M: the terms -m L v~ and -m L' x of
+///   the exact (SLLOD) equations are left out, of the order of the inertial number.
 /// - Contact law: the specimen's (contact_law.h), normal forces only, with its dampers; the
 ///   relative velocity includes the affine part L (x_j + h n - x_i).
 /// - Integration: velocity Verlet on (x, theta) with the fluctuating velocities; each step the
@@ -54,7 +57,8 @@ public:
 
   /// The cell's velocity gradient from the next step on [1/s].
   void set_velocity_gradient(const Eigen::Matrix2d& L) { L_ = L; }
-  /// One step. Throws BlowUp (sample.h) for a non-finite state or an overlap past the limit.
+  /// One step. Throws BlowUp (sample.h) for a non-finite state or an overlap past the limit,
+  /// std::runtime_error for a cell too thin for the pair search.
   void step();
 
   int size() const { return static_cast<int>(mass_.size()); }
@@ -71,6 +75,9 @@ public:
   /// contacts of the last step [Pa]; the servo's stiffness.
   Eigen::Vector2d affine_stiffness() const { return stiffness_; }
   int contacts() const { return contacts_; }
+  /// Builds of the Verlet list, and wraps of a centre across the period, so far.
+  std::int64_t rebuilds() const { return rebuilds_; }
+  std::int64_t wraps() const { return wrapped_; }
   double kinetic_energy() const; ///< of the fluctuating velocities [J/m]
   /// sum_g m_g v~_g, the momentum of the fluctuating velocities [kg m/s per m]: every contact
   /// acts and reacts, so the steps keep it.
@@ -111,7 +118,7 @@ private:
   Eigen::Vector2d stiffness_ = Eigen::Vector2d::Zero();
   int contacts_ = 0;
   double dt_ = 0;
-  std::int64_t steps_ = 0;
+  std::int64_t steps_ = 0, rebuilds_ = 0, wrapped_ = 0;
 };
 
 } // namespace cosmic::micro
