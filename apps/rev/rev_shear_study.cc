@@ -44,7 +44,9 @@
 // docs/method.md 2.7) of N columns and about as many rows of grains of the specimen's kind (its
 // lattice spacing, disorder, density and contact law; random seeds 1..K), consolidated to -p by
 // the same servo and then sheared as a DEM in simple shear (gamma12 alone, as the DEM's band is
-// sheared nearly simply; the servo holds T11 = T22 = -p), strains from the consolidated cell. A
+// sheared nearly simply; the servo holds T11 = T22 = -p), strains from the consolidated cell.
+// Per cell it prints (stderr) where its shear went: the local shear of layers about two grain
+// rows thick over the cell's mean, the smallest and the largest (1 and 1 if homogeneous). A
 // cell has no frame to lose: its grains touch their neighbours' images across the period.
 //
 // Every table row also has the area change J - 1 = det(I + gamma) - 1, which the trace eps_v
@@ -237,7 +239,16 @@ apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std:
     apps::shear_steps(final_shear, increments,
                       inertial / (cell.mean_diameter() * std::sqrt(bp.density / bp.pressure)),
                       cell.time_step(), control);
-    return apps::shear_at_constant_pressure(body, control);
+    apps::ShearPath out = apps::shear_at_constant_pressure(body, control);
+    if (!body.reference.empty()) {
+      const int bins = std::max(4, pp.rows / 2);
+      const auto [lo, hi] = body.shear_spread(bins);
+      std::ostringstream m;
+      m.precision(3);
+      m << "the local shear of its " << bins << " layers over the mean: " << lo << " to " << hi;
+      out.note = m.str();
+    }
+    return out;
   } catch (const std::exception& e) {
     apps::ShearPath out;
     out.failed = true;
@@ -268,9 +279,10 @@ void report(long size, const std::string& label, const std::string& name,
     seconds += paths[i].seconds;
     evaluations += paths[i].evaluations;
     loose += std::count(paths[i].loose.begin(), paths[i].loose.end(), true);
-    if (paths[i].failed) {
+    if (paths[i].failed)
       std::cerr << "  point " << i << " (grain " << ids[i] << "): " << paths[i].failure << '\n';
-    }
+    if (!paths[i].note.empty())
+      std::cerr << "  point " << i << " (seed " << ids[i] << "): " << paths[i].note << '\n';
   }
   // Per point: its peak tau / p and the shear there, and where it was lost. At the
   // shears of the table: the area change J - 1 over the points whose path reaches them (each

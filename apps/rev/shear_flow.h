@@ -19,6 +19,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cosmic::apps {
 
@@ -60,6 +62,7 @@ struct RevFlowBody {
   Eigen::Matrix2d stress() const { return flow.average().stress; }
   Eigen::Matrix2d strain() const { return flow.kinematics().strain; }
   double stiffness(int c) const { return stiffness_at_zero(c); }
+  void settled() {}
   void step(const Eigen::Matrix2d& rate) {
     flow.set_rate(rate);
     flow.step();
@@ -74,6 +77,45 @@ struct RevFlowBody {
 /// A periodic cell: its velocity gradient is the rate, its stiffness the contacts' affine one.
 struct CellBody {
   micro::PeriodicCell& cell;
+  std::vector<micro::Vec2> reference{}; ///< the unwrapped centres when the cell had settled at -p
+  Eigen::Matrix2d reference_periods = Eigen::Matrix2d::Identity();
+
+  void settled() {
+    reference.resize(cell.size());
+    for (int g = 0; g < cell.size(); ++g)
+      reference[g] = cell.unwrapped_position(g);
+    reference_periods = cell.periods();
+  }
+  /// Where a simple shear went: the cell cut into `bins` layers by the grains' settled height,
+  /// the local shear between neighbouring layers from the change of their mean fractional
+  /// x-coordinate, over the cell's mean shear: the smallest and the largest (1 and 1 for a
+  /// homogeneous shear; a band gives a large one and others near 0).
+  std::pair<double, double> shear_spread(int bins) const {
+    std::vector<double> sum(bins, 0.0);
+    std::vector<int> count(bins, 0);
+    const Eigen::Matrix2d h_inv = cell.periods().inverse(), h0_inv = reference_periods.inverse();
+    for (int g = 0; g < cell.size(); ++g) {
+      const micro::Vec2 s0 = h0_inv * reference[g], s = h_inv * cell.unwrapped_position(g);
+      const double y = s0.y() - std::floor(s0.y());
+      const int b = std::min(bins - 1, static_cast<int>(y * bins));
+      sum[b] += s.x() - s0.x();
+      ++count[b];
+    }
+    const Eigen::Matrix2d h = cell.periods();
+    const double mean_shear = h(0, 1) / h(1, 1) - reference_periods(0, 1) / reference_periods(1, 1);
+    double lo = 1e300, hi = -1e300;
+    for (int b = 0; b < bins; ++b) {
+      const int c = (b + 1) % bins;
+      if (count[b] == 0 || count[c] == 0)
+        continue;
+      // Layers 1 / bins of the height apart; the top one meets the bottom one's image.
+      const double jump = sum[c] / count[c] - sum[b] / count[b];
+      const double local = mean_shear + jump * h(0, 0) / (h(1, 1) / bins);
+      lo = std::min(lo, local / mean_shear);
+      hi = std::max(hi, local / mean_shear);
+    }
+    return {lo, hi};
+  }
 
   double time_step() const { return cell.time_step(); }
   Eigen::Matrix2d stress() const { return cell.stress(); }
@@ -149,6 +191,8 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
       }
       if (i == 0 && control.from_settled)
         F0_inv = (Eigen::Matrix2d::Identity() + body.strain()).inverse();
+      if (i == 0)
+        body.settled();
       const Eigen::Matrix2d g = relative();
       std::ostringstream m;
       if (const std::string why = body.lost(); !why.empty())

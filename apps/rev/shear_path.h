@@ -23,6 +23,7 @@ struct ShearPath {
   std::vector<bool> loose; ///< held within 5 tolerances only (the REV jumps between states)
   bool failed = false;
   std::string failure;
+  std::string note; ///< what the drive adds (a periodic cell: where its shear went)
   double seconds = 0;
   long evaluations = 0; ///< REV evaluations, or DEM steps of a flow
 

@@ -85,6 +85,8 @@ public:
   /// Adds dv to grain g's fluctuating velocity (initial conditions, tests).
   void add_velocity(int g, const Vec2& dv) { v_[g] += dv; }
   Vec2 position(int g) const { return x_[g]; }
+  /// The centre without its wraps across the period, x + h w: continuous in time.
+  Vec2 unwrapped_position(int g) const { return x_[g] + periods() * wraps_[g]; }
   double rotation(int g) const { return theta_[g]; }
   double mean_diameter() const;
   double mass(int g) const { return mass_[g]; }
