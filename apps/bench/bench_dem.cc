@@ -5,9 +5,16 @@
 //
 // The packing is the default biaxial specimen after 3000 steps of consolidation: every grain
 // is in contact with its Voronoi neighbours (mean coordination ~5.8), as during the test.
+// BM_PeriodicCellShear/N/S: a periodic cell N grains wide of the specimen's kind (spacing,
+// disorder 0.6, contact law), compressed into contact and sheared simply at about the
+// studies' rate, with a Verlet skin of S / 10 mean diameters: steps per second and the list's
+// rebuilds per step.
+#include <algorithm>
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <cosmic/micro/biaxial.h>
 #include <cosmic/micro/overlap.h>
+#include <cosmic/micro/periodic_cell.h>
 
 namespace {
 
@@ -71,6 +78,46 @@ void BM_ContactGeometry(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(touching.size());
 }
 BENCHMARK(BM_ContactGeometry)->Unit(benchmark::kMicrosecond);
+
+void BM_PeriodicCellShear(benchmark::State& state) {
+  PeriodicPackingParameters pp;
+  pp.columns = static_cast<int>(state.range(0));
+  pp.rows = 2 * static_cast<int>(std::lround(pp.columns / std::sqrt(3.0)));
+  pp.spacing = std::sqrt(0.04 * 0.08 / (2500 * std::sqrt(3.0) / 2)); // the specimen's
+  pp.disorder = 0.6;
+  PeriodicCellParameters cp;
+  cp.contact = BiaxialParameters::default_contact();
+  cp.skin = 0.1 * static_cast<double>(state.range(1));
+  PeriodicCell cell(periodic_voronoi_packing(pp), cp);
+  // Into contact: 0.1 % of isotropic compression in 2000 steps.
+  cell.set_velocity_gradient(-0.001 / (2000 * cell.time_step()) * Eigen::Matrix2d::Identity());
+  for (int k = 0; k < 2000; ++k)
+    cell.step();
+  // Simple shear at I = 2.5e-3: rate = I / (d sqrt(rho / p)), p = 100 kPa.
+  const double rate = 2.5e-3 / (cell.mean_diameter() * std::sqrt(2650 / 1e5));
+  Eigen::Matrix2d L = Eigen::Matrix2d::Zero();
+  L(0, 1) = rate;
+  cell.set_velocity_gradient(L);
+  const std::int64_t built = cell.rebuilds();
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    cell.step();
+    ++steps;
+  }
+  state.counters["grains"] = cell.size();
+  state.counters["contacts"] = cell.contacts();
+  state.counters["rebuilds_per_step"] = static_cast<double>(cell.rebuilds() - built) /
+                                        static_cast<double>(std::max<std::int64_t>(1, steps));
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(cell.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PeriodicCellShear)
+    ->Args({8, 2})
+    ->Args({16, 2})
+    ->Args({24, 2})
+    ->Args({24, 5})
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 } // namespace
 
