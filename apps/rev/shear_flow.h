@@ -155,12 +155,12 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
     out.ellipticity.push_back(std::numeric_limits<double>::quiet_NaN());
   };
   try {
-    int settled = 0;
-    for (int i = 0; i <= control.increments; ++i) {
-      const double shear_rate = i == 0 ? 0.0 : control.rate;
+    // One increment at `shear_rate`: its mean stress. The stress after a step is the servo's
+    // input for the next, so each state is averaged once.
+    Eigen::Matrix2d T = body.stress();
+    const auto run = [&](double shear_rate) {
       Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
       for (long s = 0; s < control.steps; ++s) {
-        const Eigen::Matrix2d T = body.stress();
         Eigen::Matrix2d r;
         for (int c = 0; c < 2; ++c) {
           const double e = -(T(c, c) + p), C = body.stiffness(c);
@@ -174,38 +174,44 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
         r(0, 1) = control.simple_shear ? shear_rate : 0.5 * shear_rate;
         r(1, 0) = control.simple_shear ? 0.0 : 0.5 * shear_rate;
         body.step(r);
-        sum += body.stress();
+        T = body.stress();
+        sum += T;
       }
       out.evaluations += control.steps;
-      const Eigen::Matrix2d mean = sum / control.steps;
-      const double miss = std::max(std::abs(mean(0, 0) + p), std::abs(mean(1, 1) + p));
-      if (i == 0 && miss > control.tolerance * p && control.settle_increments > 1) {
-        if (++settled < control.settle_increments) {
-          --i; // settle on
-          continue;
-        }
-        std::ostringstream m;
-        m << "not settled at -p in " << control.settle_increments << " increments (off by "
-          << 100 * miss / p << " % of p)";
-        throw std::runtime_error(m.str());
-      }
-      if (i == 0 && control.from_settled)
-        F0_inv = (Eigen::Matrix2d::Identity() + body.strain()).inverse();
-      if (i == 0)
-        body.settled();
+      return Eigen::Matrix2d(sum / control.steps);
+    };
+    const auto miss = [&](const Eigen::Matrix2d& mean) {
+      return std::max(std::abs(mean(0, 0) + p), std::abs(mean(1, 1) + p));
+    };
+    // Increment 0, no shear: until its mean is within the tolerance, if settling is asked.
+    Eigen::Matrix2d mean = run(0.0);
+    for (int k = 1; k < control.settle_increments && miss(mean) > control.tolerance * p; ++k)
+      mean = run(0.0);
+    if (control.settle_increments > 1 && miss(mean) > control.tolerance * p) {
+      std::ostringstream m;
+      m << "not settled at -p in " << control.settle_increments << " increments (off by "
+        << 100 * miss(mean) / p << " % of p)";
+      throw std::runtime_error(m.str());
+    }
+    if (control.from_settled)
+      F0_inv = (Eigen::Matrix2d::Identity() + body.strain()).inverse();
+    body.settled();
+    for (int i = 0; i <= control.increments; ++i) {
+      if (i > 0)
+        mean = run(control.rate);
       const Eigen::Matrix2d g = relative();
       std::ostringstream m;
       if (const std::string why = body.lost(); !why.empty())
         m << why << " at gamma = " << g(0, 1) + g(1, 0);
-      else if (i > 0 && miss > 5 * control.tolerance * p)
+      else if (i > 0 && miss(mean) > 5 * control.tolerance * p)
         m << "-p not held at gamma = " << g(0, 1) + g(1, 0) << " (the increment's mean off by "
-          << 100 * miss / p << " % of p)";
+          << 100 * miss(mean) / p << " % of p)";
       if (!m.str().empty()) {
         if (!out.gamma.empty())
           m << "; eps_v was " << 100 * out.eps_v(out.gamma.size() - 1) << " %";
         throw std::runtime_error(m.str());
       }
-      record(mean, i > 0 && miss > control.tolerance * p); // held within 5 tolerances only
+      record(mean, i > 0 && miss(mean) > control.tolerance * p); // held within 5 tolerances only
     }
   } catch (const std::exception& e) {
     out.failed = true;

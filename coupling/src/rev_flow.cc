@@ -46,6 +46,7 @@ RevFlow::RevFlow(const RevMaterialPoint& point, const RevFlowParameters& paramet
   check(mz_.info() == Eigen::Success, "the masters' mass matrix is singular");
   z_ = c.masters_of(q);
   zdot_ = Eigen::VectorXd::Zero(z_.size());
+  b_rate_ = Eigen::VectorXd::Zero(c.equations());
   place();
   zddot_ = acceleration();
 }
@@ -53,24 +54,23 @@ RevFlow::RevFlow(const RevMaterialPoint& point, const RevFlowParameters& paramet
 void RevFlow::set_rate(const Eigen::Matrix2d& strain_rate, const Vec2& curvature_rate) {
   rate_.strain = strain_rate;
   rate_.curvature = curvature_rate;
+  // b is affine in the kinematics: its rate is the change of b over one unit of the rate.
+  b_rate_ = point_.constraint_values(rate_) - point_.constraint_values(CosseratKinematics{});
 }
 
 void RevFlow::place() {
   const micro::DofConstraints& c = point_.constraints();
   const Eigen::VectorXd q = c.expand(z_, point_.constraint_values(kinematics_));
-  // q' = Z z' + N b', b' the rates of the right-hand sides (b is affine in the kinematics).
-  CosseratKinematics zero;
-  const Eigen::VectorXd b_rate = point_.constraint_values(rate_) - point_.constraint_values(zero);
-  const Eigen::VectorXd qdot = c.Z() * zdot_ + c.N() * b_rate;
+  // q' = Z z' + N b', b' the rates of the right-hand sides.
+  const Eigen::VectorXd qdot = c.Z() * zdot_ + c.N() * b_rate_;
   for (int g = 0; g < state_.size(); ++g) {
     state_.set_position(g, Vec2(q(3 * g), q(3 * g + 1)), q(3 * g + 2));
     state_.set_velocity(g, Vec2(qdot(3 * g), qdot(3 * g + 1)), qdot(3 * g + 2));
   }
   state_.evaluate_forces();
-  const micro::Diagnostics d = state_.diagnostics();
-  if (!(d.max_overlap_ratio <= state_.parameters().max_overlap_ratio))
-    throw micro::BlowUp("RevFlow: an overlap of " + std::to_string(d.max_overlap_ratio) +
-                            " of a grain's area",
+  const double overlap = state_.max_overlap_ratio();
+  if (!(overlap <= state_.parameters().max_overlap_ratio))
+    throw micro::BlowUp("RevFlow: an overlap of " + std::to_string(overlap) + " of a grain's area",
                         steps_, -1);
 }
 

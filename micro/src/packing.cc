@@ -91,6 +91,57 @@ void clean_polygon(std::vector<Vec2>& v, double dup_tol, double rel_tol) {
   }
 }
 
+/// A point uniform in the unit disk: rejection sampling in the square [-1, 1]^2.
+Vec2 unit_disk(std::mt19937_64& rng) {
+  double u, v;
+  do {
+    u = 2.0 * uniform01(rng) - 1.0;
+    v = 2.0 * uniform01(rng) - 1.0;
+  } while (u * u + v * v > 1.0);
+  return {u, v};
+}
+
+/// The Voronoi cells of seeds 0 .. n-1 among `points` (info: the seed index; -1 for a mirror or
+/// an image), counter-clockwise, appended to `out`: each the circumcentres of the Delaunay
+/// faces around its seed, each mapped by `vertex` (which may check and snap it), then cleaned
+/// at the scale of the spacing `a`. `who` names the caller in the errors.
+template <class Vertex>
+void append_voronoi_cells(const std::vector<std::pair<Point, int>>& points, int n, double a,
+                          const char* who, const Vertex& vertex, Packing& out) {
+  const std::string name(who);
+  Delaunay dt(points.begin(), points.end());
+  std::vector<Delaunay::Vertex_handle> vertex_of(n);
+  int found = 0;
+  for (auto vh : dt.finite_vertex_handles())
+    if (vh->info() >= 0) {
+      vertex_of[vh->info()] = vh;
+      ++found;
+    }
+  if (found != n)
+    throw std::logic_error(name + ": coincident seeds");
+  std::vector<Vec2> cell;
+  out.vertices.reserve(out.vertices.size() + 7 * static_cast<std::size_t>(n));
+  for (int g = 0; g < n; ++g) {
+    cell.clear();
+    Delaunay::Face_circulator fc = dt.incident_faces(vertex_of[g]), done = fc;
+    do {
+      if (dt.is_infinite(fc))
+        throw std::logic_error(name + ": unbounded cell " + std::to_string(g));
+      const Point c = dt.dual(fc);
+      cell.push_back(vertex(g, Vec2(c.x(), c.y())));
+    } while (++fc != done);
+    clean_polygon(cell, 1e-12 * a, 1e-10);
+    if (cell.size() < 3)
+      throw std::logic_error(name + ": degenerate cell " + std::to_string(g));
+    if (static_cast<int>(cell.size()) > max_polygon_vertices)
+      throw std::runtime_error(name + ": cell " + std::to_string(g) + " has " +
+                               std::to_string(cell.size()) + " vertices, more than " +
+                               std::to_string(max_polygon_vertices));
+    out.vertices.insert(out.vertices.end(), cell.begin(), cell.end());
+    out.offset.push_back(static_cast<int>(out.vertices.size()));
+  }
+}
+
 struct Lattice {
   int nx = 1, ny = 1;
   double a = 0.0;  // spacing within a row
@@ -161,13 +212,9 @@ Packing voronoi_packing(const PackingParameters& p) {
   out.seeds.reserve(n);
   for (int j = 0; j < lat.ny; ++j)
     for (int i = 0; i < lat.nx; ++i) {
-      double u, v;
-      do {
-        u = 2.0 * uniform01(rng) - 1.0;
-        v = 2.0 * uniform01(rng) - 1.0;
-      } while (u * u + v * v > 1.0);
-      const double x = lat.x0 + (i + 0.5 * (j & 1)) * a + radius * u;
-      const double y = lat.y0 + j * lat.h + radius * v;
+      const Vec2 d = unit_disk(rng);
+      const double x = lat.x0 + (i + 0.5 * (j & 1)) * a + radius * d.x();
+      const double y = lat.y0 + j * lat.h + radius * d.y();
       out.seeds.emplace_back(std::clamp(x, margin, W - margin), std::clamp(y, margin, H - margin));
     }
 
@@ -193,57 +240,30 @@ Packing voronoi_packing(const PackingParameters& p) {
     if (H - y < r_touch)
       points.emplace_back(Point(x, 2.0 * H - y), -1);
   }
-  Delaunay dt(points.begin(), points.end());
-  std::vector<Delaunay::Vertex_handle> vertex_of(n);
-  int found = 0;
-  for (auto vh : dt.finite_vertex_handles())
-    if (vh->info() >= 0) {
-      vertex_of[vh->info()] = vh;
-      ++found;
-    }
-  if (found != n)
-    throw std::logic_error("voronoi_packing: coincident seeds");
-
-  // Cells: circumcentres of the faces around each seed, counter-clockwise.
+  // Cells: circumcentres of the faces around each seed, counter-clockwise, inside the box,
+  // those on the sides exactly on them.
   const double snap_tol = 1e-9 * a;
-  const double dup_tol = 1e-12 * a;
   const double outside_tol = 1e-6 * a;
-  std::vector<Vec2> cell;
   out.offset.assign(1, 0);
   out.offset.reserve(n + 1);
-  out.vertices.reserve(7 * n);
-  for (int g = 0; g < n; ++g) {
-    cell.clear();
-    Delaunay::Face_circulator fc = dt.incident_faces(vertex_of[g]), done = fc;
-    do {
-      if (dt.is_infinite(fc))
-        throw std::logic_error("voronoi_packing: unbounded cell " + std::to_string(g));
-      const Point c = dt.dual(fc);
-      double x = c.x(), y = c.y();
-      if (x < -outside_tol || x > W + outside_tol || y < -outside_tol || y > H + outside_tol)
-        throw std::logic_error("voronoi_packing: cell " + std::to_string(g) +
-                               " leaves the box (internal error)");
-      // Vertices on the sides exactly on them.
-      if (x < snap_tol)
-        x = 0.0;
-      else if (x > W - snap_tol)
-        x = W;
-      if (y < snap_tol)
-        y = 0.0;
-      else if (y > H - snap_tol)
-        y = H;
-      cell.emplace_back(x, y);
-    } while (++fc != done);
-    clean_polygon(cell, dup_tol, 1e-10);
-    if (cell.size() < 3)
-      throw std::logic_error("voronoi_packing: degenerate cell " + std::to_string(g));
-    if (static_cast<int>(cell.size()) > max_polygon_vertices)
-      throw std::runtime_error("voronoi_packing: cell " + std::to_string(g) + " has " +
-                               std::to_string(cell.size()) + " vertices, more than " +
-                               std::to_string(max_polygon_vertices));
-    out.vertices.insert(out.vertices.end(), cell.begin(), cell.end());
-    out.offset.push_back(static_cast<int>(out.vertices.size()));
-  }
+  append_voronoi_cells(
+      points, n, a, "voronoi_packing",
+      [&](int g, Vec2 c) {
+        double x = c.x(), y = c.y();
+        if (x < -outside_tol || x > W + outside_tol || y < -outside_tol || y > H + outside_tol)
+          throw std::logic_error("voronoi_packing: cell " + std::to_string(g) +
+                                 " leaves the box (internal error)");
+        if (x < snap_tol)
+          x = 0.0;
+        else if (x > W - snap_tol)
+          x = W;
+        if (y < snap_tol)
+          y = 0.0;
+        else if (y > H - snap_tol)
+          y = H;
+        return Vec2(x, y);
+      },
+      out);
   return out;
 }
 
@@ -272,13 +292,9 @@ Packing periodic_voronoi_packing(const PeriodicPackingParameters& p) {
   out.seeds.reserve(n);
   for (int j = 0; j < p.rows; ++j)
     for (int i = 0; i < p.columns; ++i) {
-      double u, v;
-      do {
-        u = 2.0 * uniform01(rng) - 1.0;
-        v = 2.0 * uniform01(rng) - 1.0;
-      } while (u * u + v * v > 1.0);
-      double x = (i + 0.5 * (j & 1) + 0.25) * a + radius * u;
-      double y = (j + 0.5) * h + radius * v;
+      const Vec2 d = unit_disk(rng);
+      double x = (i + 0.5 * (j & 1) + 0.25) * a + radius * d.x();
+      double y = (j + 0.5) * h + radius * d.y();
       x -= W * std::floor(x / W);
       y -= H * std::floor(y / H);
       out.seeds.emplace_back(x, y);
@@ -292,37 +308,8 @@ Packing periodic_voronoi_packing(const PeriodicPackingParameters& p) {
       for (int sy = -1; sy <= 1; ++sy)
         points.emplace_back(Point(out.seeds[g].x() + sx * W, out.seeds[g].y() + sy * H),
                             sx == 0 && sy == 0 ? g : -1);
-  Delaunay dt(points.begin(), points.end());
-  std::vector<Delaunay::Vertex_handle> vertex_of(n);
-  int found = 0;
-  for (auto vh : dt.finite_vertex_handles())
-    if (vh->info() >= 0) {
-      vertex_of[vh->info()] = vh;
-      ++found;
-    }
-  if (found != n)
-    throw std::logic_error("periodic_voronoi_packing: coincident seeds");
-  std::vector<Vec2> cell;
-  out.vertices.reserve(7 * n);
-  for (int g = 0; g < n; ++g) {
-    cell.clear();
-    Delaunay::Face_circulator fc = dt.incident_faces(vertex_of[g]), done = fc;
-    do {
-      if (dt.is_infinite(fc))
-        throw std::logic_error("periodic_voronoi_packing: unbounded cell " + std::to_string(g));
-      const Point c = dt.dual(fc);
-      cell.emplace_back(c.x(), c.y());
-    } while (++fc != done);
-    clean_polygon(cell, 1e-12 * a, 1e-10);
-    if (cell.size() < 3)
-      throw std::logic_error("periodic_voronoi_packing: degenerate cell " + std::to_string(g));
-    if (static_cast<int>(cell.size()) > max_polygon_vertices)
-      throw std::runtime_error("periodic_voronoi_packing: cell " + std::to_string(g) + " has " +
-                               std::to_string(cell.size()) + " vertices, more than " +
-                               std::to_string(max_polygon_vertices));
-    out.vertices.insert(out.vertices.end(), cell.begin(), cell.end());
-    out.offset.push_back(static_cast<int>(out.vertices.size()));
-  }
+  append_voronoi_cells(
+      points, n, a, "periodic_voronoi_packing", [](int, Vec2 c) { return c; }, out);
   return out;
 }
 

@@ -29,6 +29,8 @@ PeriodicCell::PeriodicCell(const Packing& packing, const PeriodicCellParameters&
   need(params_.time_step_fraction > 0 && params_.time_step_fraction <= 1,
        "time_step_fraction must lie in (0, 1]");
   need(params_.max_overlap_ratio > 0, "max_overlap_ratio must be > 0");
+  need(params_.skin > 0, "skin must be > 0");
+  need(params_.contact.normal.stiffness > 0, "the normal stiffness must be > 0");
   h0_ = Eigen::Vector2d(packing.period.x(), packing.period.y()).asDiagonal();
   const int n = packing.size();
   double m_min = 1e300;
@@ -54,8 +56,6 @@ PeriodicCell::PeriodicCell(const Packing& packing, const PeriodicCellParameters&
   theta_.assign(n, 0.0);
   omega_.assign(n, 0.0);
   torque_.assign(n, 0.0);
-  need(params_.skin > 0, "skin must be > 0");
-  need(params_.contact.normal.stiffness > 0, "the normal stiffness must be > 0");
   wraps_.assign(n, Vec2::Zero());
   max_bound_ = *std::max_element(bound_.begin(), bound_.end());
   skin_ = params_.skin * mean_diameter();

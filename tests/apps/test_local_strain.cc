@@ -33,6 +33,8 @@ TEST(LocalStrain, RecoversAnAffineMotionEverywhere) {
   for (const auto& s : strains) {
     EXPECT_LT((s.H - H).cwiseAbs().maxCoeff(), 1e-12) << "grain " << s.grain;
     EXPECT_NEAR(s.volumetric(), 0.012 - 0.025, 1e-12);
+    // det(I + H) - 1 = 1.012 * 0.975 + 0.03 * 0.02 - 1: the trace less its second order.
+    EXPECT_NEAR(s.area_change(), 1.012 * 0.975 + 0.03 * 0.02 - 1, 1e-12);
     EXPECT_NEAR(s.shear(), 2 * std::hypot(0.5 * (0.012 + 0.025), 0.5 * (-0.03 + 0.02)), 1e-12);
     EXPECT_GE(s.neighbours, 18); // 20 grid neighbours within 2.4 spacings
   }
@@ -48,6 +50,7 @@ TEST(LocalStrain, ARigidRotationHasNoVolumeChangeToFirstOrder) {
   EXPECT_EQ(strains.size(), 16u * 26u);
   for (const auto& l : strains) {
     EXPECT_NEAR(l.volumetric(), 2 * (c - 1), 1e-12); // -a^2: second order
+    EXPECT_NEAR(l.area_change(), 0, 1e-12);          // none at all in the area change
     EXPECT_NEAR(l.shear(), 0, 1e-12);
     EXPECT_NEAR(l.H(1, 0) - l.H(0, 1), 2 * s, 1e-12); // the skew part is the rotation
   }

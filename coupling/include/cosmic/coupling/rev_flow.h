@@ -79,6 +79,7 @@ private:
   micro::Sample state_;
   CosseratKinematics kinematics_, rate_;
   Eigen::VectorXd z_, zdot_, zddot_, mass_; ///< master dofs, rates; the grains' M (diagonal)
+  Eigen::VectorXd b_rate_;                  ///< db/dt of the constraints at the current rate
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> mz_; ///< M_z = Z^T M Z, factorized
   double dt_ = 0, time_ = 0;
   std::int64_t steps_ = 0;

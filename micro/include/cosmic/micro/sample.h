@@ -133,6 +133,8 @@ public:
   /// Sum of E A^2 / (2 L l_c) over contacts: the exact spring energy of flat contacts.
   double elastic_energy() const;
   Diagnostics diagnostics() const;
+  /// The largest overlap area over the smaller grain's area at the last force evaluation.
+  double max_overlap_ratio() const { return max_overlap_ratio_; }
   /// 0.1 pi sqrt(m_min / E): the stability bound of the area law (docs/method.md section 2).
   double time_step_bound() const;
   double mean_equal_area_diameter() const;
