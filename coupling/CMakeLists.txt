@@ -13,6 +13,7 @@ add_library(cosmic_coupling
   src/rev_output.cc
   src/ellipticity.cc
   src/rev_flow.cc
+  src/cell_material_point.cc
 )
 add_library(cosmic::coupling ALIAS cosmic_coupling)
 target_include_directories(cosmic_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

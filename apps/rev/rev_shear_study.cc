@@ -62,6 +62,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cosmic/coupling/cell_material_point.h>
 #include <cosmic/coupling/ellipticity.h>
 #include <cosmic/coupling/rev_flow.h>
 #include <cosmic/coupling/rev_material_point.h>
@@ -214,21 +215,7 @@ apps::ShearPath drive_flow(const micro::Sample& source, int basis, double radius
 apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std::uint64_t seed,
                            double final_shear, int increments, double inertial, double tolerance) {
   try {
-    micro::PeriodicPackingParameters pp;
-    pp.columns = columns;
-    pp.rows = std::max(4, 2 * static_cast<int>(std::lround(columns / std::sqrt(3.0))));
-    // The specimen's lattice spacing: its box holds its grains, a^2 sqrt(3) / 2 each.
-    const double box = bp.width * bp.width * bp.height_to_width;
-    pp.spacing = std::sqrt(box / (bp.grains * std::sqrt(3.0) / 2));
-    pp.disorder = bp.disorder;
-    pp.seed = seed;
-    micro::PeriodicCellParameters cp;
-    cp.contact = bp.contact;
-    cp.density = bp.density;
-    cp.time_step = bp.time_step;
-    cp.time_step_fraction = bp.time_step_fraction;
-    cp.max_overlap_ratio = bp.max_overlap_ratio;
-    micro::PeriodicCell cell(micro::periodic_voronoi_packing(pp), cp);
+    micro::PeriodicCell cell = coupling::cell_of_specimen_kind(bp, columns, seed);
     apps::CellBody body{cell};
     apps::ShearFlowControl control;
     control.pressure = bp.pressure;
@@ -241,7 +228,7 @@ apps::ShearPath drive_cell(const micro::BiaxialParameters& bp, int columns, std:
                       cell.time_step(), control);
     apps::ShearPath out = apps::shear_at_constant_pressure(body, control);
     if (!body.reference.empty()) {
-      const int bins = std::max(4, pp.rows / 2);
+      const int bins = std::max(4, coupling::cell_rows(columns) / 2);
       const auto [lo, hi] = body.shear_spread(bins);
       std::ostringstream m;
       m.precision(3);

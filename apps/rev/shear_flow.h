@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cosmic/coupling/rev_flow.h>
 #include <cosmic/micro/periodic_cell.h>
+#include <cosmic/micro/stress_servo.h>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -24,13 +25,9 @@
 
 namespace cosmic::apps {
 
-/// The servo of the normal strains, per normal: rate = gain e / (C dt) + integral, the integral
-/// growing by the proportional part over integral_steps, e = -(T_ii + p), C the body's normal
-/// stiffness; both parts bounded by v_max. The specimen's side walls use gain 0.02 and 200
-/// steps.
-struct FlowServo {
-  double gain = 0.02, integral_steps = 200;
-};
+/// The servo of the normal strains (micro::NormalStressServo): the specimen's side walls use
+/// gain 0.02 and 200 steps.
+using FlowServo = micro::NormalStressServo;
 
 /// How a body is sheared: the rate of gamma12 + gamma21 [1/s], the increments and the DEM
 /// steps in each, and how the normal stresses are held.
@@ -137,7 +134,7 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
   ShearPath out;
   const auto t0 = std::chrono::steady_clock::now();
   const double p = control.pressure, dt = body.time_step(), v_max = 10 * control.rate;
-  Eigen::Vector2d integral = Eigen::Vector2d::Zero();
+  micro::NormalStressServo servo = control.servo;
   Eigen::Matrix2d F0_inv = Eigen::Matrix2d::Identity(); // the settled state, if counted from
   const auto relative = [&] {
     return Eigen::Matrix2d((Eigen::Matrix2d::Identity() + body.strain()) * F0_inv -
@@ -161,16 +158,11 @@ ShearPath shear_at_constant_pressure(Body& body, const ShearFlowControl& control
     const auto run = [&](double shear_rate) {
       Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
       for (long s = 0; s < control.steps; ++s) {
+        const Eigen::Vector2d C(body.stiffness(0), body.stiffness(1));
+        const Eigen::Vector2d normal = servo.rates(T, p, C, dt, v_max);
         Eigen::Matrix2d r;
-        for (int c = 0; c < 2; ++c) {
-          const double e = -(T(c, c) + p), C = body.stiffness(c);
-          // No stiffness yet (no contact): close in at the largest speed, as a wall does.
-          const double v_p = C > 0 ? control.servo.gain * e / (C * dt) : (e < 0 ? -v_max : v_max);
-          if (control.servo.integral_steps > 0)
-            integral(c) =
-                std::clamp(integral(c) + v_p / control.servo.integral_steps, -v_max, v_max);
-          r(c, c) = std::clamp(v_p + integral(c), -v_max, v_max);
-        }
+        r(0, 0) = normal(0);
+        r(1, 1) = normal(1);
         r(0, 1) = control.simple_shear ? shear_rate : 0.5 * shear_rate;
         r(1, 0) = control.simple_shear ? 0.0 : 0.5 * shear_rate;
         body.step(r);

@@ -1,6 +1,7 @@
 // PeriodicCell: grains of a periodic tessellation in a deformable cell (periodic_cell.h).
 #include <algorithm>
 #include <cmath>
+#include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/overlap.h>
 #include <cosmic/micro/periodic_cell.h>
 #include <cosmic/micro/polygon.h>
@@ -151,6 +152,7 @@ void PeriodicCell::forces() {
   Eigen::Matrix2d lw = Eigen::Matrix2d::Zero();
   Eigen::Vector2d stiff = Eigen::Vector2d::Zero();
   int count = 0;
+  records_.clear();
   std::vector<Vec2> pj;
   double worst = 0;
   int worst_grain = -1;
@@ -191,6 +193,7 @@ void PeriodicCell::forces() {
     lw += (-fj) * l.transpose(); // f_on_i (x_j' - x_i)
     for (int k = 0; k < 2; ++k)
       stiff(k) += k_n * std::pow(ov.normal(k) * l(k), 2);
+    records_.push_back({ov.normal, l, -fj, k_n});
     ++count;
     const double ratio = ov.area / (M_PI * std::pow(std::min(radius_[i], radius_[j]), 2));
     if (ratio > worst) {
@@ -212,6 +215,10 @@ void PeriodicCell::step() {
   for (int g = 0; g < n; ++g) {
     v_[g] += 0.5 * dt_ * f_[g] / mass_[g];
     omega_[g] += 0.5 * dt_ * torque_[g] / inertia_[g];
+  }
+  if (hold_rotation_)
+    remove_mean_spin();
+  for (int g = 0; g < n; ++g) {
     x_[g] += dt_ * (v_[g] + L_ * x_[g]);
     theta_[g] += dt_ * omega_[g];
   }
@@ -231,10 +238,150 @@ void PeriodicCell::step() {
   for (int g = 0; g < n; ++g) {
     v_[g] += 0.5 * dt_ * f_[g] / mass_[g];
     omega_[g] += 0.5 * dt_ * torque_[g] / inertia_[g];
+  }
+  if (hold_rotation_)
+    remove_mean_spin();
+  for (int g = 0; g < n; ++g) {
     if (!std::isfinite(x_[g].x() + x_[g].y() + v_[g].x() + v_[g].y() + omega_[g]))
       throw BlowUp("PeriodicCell: a non-finite state", steps_, g);
   }
   ++steps_;
+}
+
+void PeriodicCell::set_rotation_hold(bool hold) {
+  hold_rotation_ = hold;
+  if (hold)
+    remove_mean_spin();
+}
+
+void PeriodicCell::stop() {
+  std::fill(v_.begin(), v_.end(), Vec2::Zero());
+  std::fill(omega_.begin(), omega_.end(), 0.0);
+  forces();
+}
+
+double PeriodicCell::mean_rotation() const {
+  double s = 0, i = 0;
+  for (int g = 0; g < size(); ++g) {
+    s += inertia_[g] * theta_[g];
+    i += inertia_[g];
+  }
+  return s / i;
+}
+
+void PeriodicCell::remove_mean_spin() {
+  double s = 0, i = 0;
+  for (int g = 0; g < size(); ++g) {
+    s += inertia_[g] * omega_[g];
+    i += inertia_[g];
+  }
+  const double mean = s / i;
+  for (double& w : omega_)
+    w -= mean;
+}
+
+Eigen::Matrix4d PeriodicCell::affine_tangent() const {
+  // Rows and columns: the pair (i, j) of T_ij or gamma_ij at 2 i + j.
+  Eigen::Matrix4d C = Eigen::Matrix4d::Zero();
+  for (const ContactRecord& c : records_)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k)
+          for (int l = 0; l < 2; ++l) {
+            double d = c.stiffness * c.normal(i) * c.normal(k) * c.branch(l) * c.branch(j);
+            if (j == k)
+              d += c.force(i) * c.branch(l);
+            C(2 * i + j, 2 * k + l) += d;
+          }
+  C /= area();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k)
+        C(2 * i + j, 2 * k + k) -= stress_(i, j);
+  return C;
+}
+
+void PeriodicCell::deform_affinely(const Eigen::Matrix2d& A) {
+  for (Vec2& x : x_)
+    x = A * x;
+  F_ = A * F_;
+  if (pairs_stale())
+    build_pairs();
+  forces();
+}
+
+namespace {
+constexpr char cell_magic[9] = "COSMCEL1";
+constexpr std::uint32_t cell_version = 1;
+} // namespace
+
+void PeriodicCell::save(std::ostream& os) const {
+  binary::put_header(os, cell_magic, cell_version);
+  binary::put(os, static_cast<std::int32_t>(size()));
+  binary::put(os, F_);
+  binary::put(os, L_);
+  binary::put(os, x_);
+  binary::put(os, v_);
+  binary::put(os, theta_);
+  binary::put(os, omega_);
+  binary::put(os, wraps_);
+  binary::put(os, pairs_);
+  binary::put(os, built_x_);
+  binary::put(os, built_F_);
+  binary::put(os, steps_);
+  binary::put(os, rebuilds_);
+  binary::put(os, wrapped_);
+  binary::put(os, static_cast<std::uint8_t>(hold_rotation_));
+  // The forces of the last step, which its dampers took at the half step's velocities.
+  binary::put(os, f_);
+  binary::put(os, torque_);
+  binary::put(os, records_);
+  binary::put(os, stress_);
+  binary::put(os, stiffness_);
+  binary::put(os, static_cast<std::int32_t>(contacts_));
+}
+
+void PeriodicCell::load(std::istream& is) {
+  binary::check_header(is, cell_magic, cell_version, "periodic cell state");
+  std::int32_t n = 0;
+  binary::get(is, n, "cell size");
+  if (n != size())
+    throw std::runtime_error("periodic cell state of " + std::to_string(n) +
+                             " grains for a cell of " + std::to_string(size()));
+  PeriodicCell c = *this;
+  binary::get(is, c.F_, "cell F");
+  binary::get(is, c.L_, "cell L");
+  binary::get(is, c.x_, "cell centres");
+  binary::get(is, c.v_, "cell velocities");
+  binary::get(is, c.theta_, "cell rotations");
+  binary::get(is, c.omega_, "cell angular velocities");
+  binary::get(is, c.wraps_, "cell wraps");
+  binary::get(is, c.pairs_, "cell pairs");
+  binary::get(is, c.built_x_, "cell list centres");
+  binary::get(is, c.built_F_, "cell list F");
+  binary::get(is, c.steps_, "cell steps");
+  binary::get(is, c.rebuilds_, "cell rebuilds");
+  binary::get(is, c.wrapped_, "cell wraps count");
+  std::uint8_t hold = 0;
+  binary::get(is, hold, "cell rotation hold");
+  c.hold_rotation_ = hold != 0;
+  binary::get(is, c.f_, "cell forces");
+  binary::get(is, c.torque_, "cell torques");
+  binary::get(is, c.records_, "cell contacts");
+  binary::get(is, c.stress_, "cell stress");
+  binary::get(is, c.stiffness_, "cell stiffness");
+  std::int32_t contacts = 0;
+  binary::get(is, contacts, "cell contact count");
+  c.contacts_ = contacts;
+  const auto sized = [n](std::size_t m) { return m == static_cast<std::size_t>(n); };
+  if (!sized(c.x_.size()) || !sized(c.v_.size()) || !sized(c.theta_.size()) ||
+      !sized(c.omega_.size()) || !sized(c.wraps_.size()) || !sized(c.built_x_.size()) ||
+      !sized(c.f_.size()) || !sized(c.torque_.size()))
+    throw std::runtime_error("periodic cell state: arrays of the wrong size");
+  for (const Pair& p : c.pairs_)
+    if (p.i < 0 || p.j < 0 || p.i >= n || p.j >= n)
+      throw std::runtime_error("periodic cell state: a pair of grains out of range");
+  *this = std::move(c);
 }
 
 } // namespace cosmic::micro

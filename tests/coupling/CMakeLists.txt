@@ -9,6 +9,7 @@ add_executable(test_coupling
   test_rev_flow.cc
   test_rev_steady_flow.cc
   test_rev_dem_flow.cc
+  test_cell_material_point.cc
   test_ellipticity.cc
   test_rev_ellipticity.cc
 )

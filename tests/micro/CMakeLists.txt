@@ -9,6 +9,7 @@ add_executable(test_micro
   test_neighbor_list.cc
   test_packing.cc
   test_periodic_cell.cc
+  test_periodic_cell_hold.cc
   test_overlap.cc
   test_overlap_walls.cc
   test_overlap_derivatives.cc

@@ -26,6 +26,13 @@
 ///   centres are also carried by the affine field, x += dt L x.
 /// - Stress: Love–Weber over the contacts, T = (1/|det h|) sum_c f_on_i (x_j + h n - x_i)^T
 ///   (T_kl: k force direction, l normal; compression negative), the kinetic part left out.
+/// - Rotation hold (optional): the grains' mean rotation sum_g I_g theta_g / sum_g I_g is kept,
+///   by taking out the mean angular velocity after each half step (a Lagrange multiplier whose
+///   torque on grain g is I_g times a common angular acceleration). The cell is then a Cosserat
+///   material point in the frame that turns with its micro-rotation: a spin of the cell turns
+///   its branches against grains that cannot follow on average, and the stress carries the
+///   reaction in its skew part, (T21 - T12) |det h| = the constraint's torque (docs/method.md
+///   section 2.7).
 /// Units: SI per unit thickness.
 
 #include <Eigen/Core>
@@ -33,6 +40,8 @@
 #include <cosmic/micro/contact_law.h>
 #include <cosmic/micro/packing.h>
 #include <cstdint>
+#include <istream>
+#include <ostream>
 #include <vector>
 
 namespace cosmic::micro {
@@ -55,6 +64,12 @@ public:
   /// Throws std::invalid_argument for a box tessellation or bad parameters.
   PeriodicCell(const Packing& packing, const PeriodicCellParameters& parameters);
 
+  /// Whether the grains' mean rotation is held (see the file comment); off by default. Turning
+  /// it on takes the mean angular velocity out at once.
+  void set_rotation_hold(bool hold);
+  bool rotation_hold() const { return hold_rotation_; }
+  /// sum_g I_g theta_g / sum_g I_g [rad].
+  double mean_rotation() const;
   /// The cell's velocity gradient from the next step on [1/s].
   void set_velocity_gradient(const Eigen::Matrix2d& L) { L_ = L; }
   /// One step. Throws BlowUp (sample.h) for a non-finite state or an overlap past the limit,
@@ -62,6 +77,7 @@ public:
   void step();
 
   int size() const { return static_cast<int>(mass_.size()); }
+  const PeriodicCellParameters& parameters() const { return params_; }
   double time_step() const { return dt_; }
   std::int64_t steps() const { return steps_; }
   /// gamma = F - I.
@@ -82,6 +98,25 @@ public:
   /// sum_g m_g v~_g, the momentum of the fluctuating velocities [kg m/s per m]: every contact
   /// acts and reacts, so the steps keep it.
   Vec2 momentum() const;
+  /// d T_ij / d gamma_kl of the affine motion of the last step's contacts with the grains'
+  /// rotations fixed, rows (T11, T12, T21, T22) and columns (gamma11, gamma12, gamma21,
+  /// gamma22), gamma an increment relative to the current state [Pa]:
+  ///   (1/A) sum_c (k_n n_i n_k l_l l_j + f_i l_l delta_jk) - T_ij delta_kl,
+  /// the normal stiffness, the branch's stretch and the area's change; the turn of a contact's
+  /// normal is left out. The stiff (Voigt) bound of the cell's response, the tangent the
+  /// FE²–DEM peers use with a periodic cell.
+  Eigen::Matrix4d affine_tangent() const;
+  /// Maps the cell and its centres by A (F -> A F, x -> A x) at once, the velocities and the
+  /// rotations kept, and evaluates the forces there (tests of affine_tangent; A near I).
+  void deform_affinely(const Eigen::Matrix2d& A);
+  /// The state that evolves (F, L, the grains' motion and wraps, the Verlet list, the counters,
+  /// the hold) in native binary form; load() restores it into a cell of the same packing and
+  /// parameters, after which it steps as the saved one would have, bit for bit. Throws
+  /// std::runtime_error for a truncated state or one of another grain count.
+  void save(std::ostream& os) const;
+  void load(std::istream& is);
+  /// Sets every fluctuating velocity and angular velocity to zero (tests).
+  void stop();
   /// Adds dv to grain g's fluctuating velocity (initial conditions, tests).
   void add_velocity(int g, const Vec2& dv) { v_[g] += dv; }
   Vec2 position(int g) const { return x_[g]; }
@@ -92,7 +127,8 @@ public:
   double mass(int g) const { return mass_[g]; }
 
 private:
-  void forces(); ///< contact forces, moments, stress and stiffness at the current state
+  void forces();           ///< contact forces, moments, stress and stiffness at the current state
+  void remove_mean_spin(); ///< the rotation hold's projection of the angular velocities
   /// The candidate pairs (i, j, image n) whose bounding circles are within the skin, by testing
   /// every pair with the image nearest in fractional coordinates and its eight neighbours.
   void build_pairs();
@@ -119,6 +155,13 @@ private:
   Eigen::Matrix2d stress_ = Eigen::Matrix2d::Zero();
   Eigen::Vector2d stiffness_ = Eigen::Vector2d::Zero();
   int contacts_ = 0;
+  /// The last step's contacts: normal n (from i to j), branch l, force on i, stiffness k_n.
+  struct ContactRecord {
+    Vec2 normal, branch, force;
+    double stiffness;
+  };
+  std::vector<ContactRecord> records_;
+  bool hold_rotation_ = false;
   double dt_ = 0;
   std::int64_t steps_ = 0, rebuilds_ = 0, wrapped_ = 0;
 };

@@ -1,0 +1,125 @@
+#pragma once
+/// @file cell_material_point.h
+/// A periodic cell of the specimen's grains as a Cosserat material point (docs/method.md
+/// section 6.7): the FE² material law where the REVs cut from the specimen cannot follow the
+/// band's flow (docs/fe2.md, "A periodic cell reaches the critical state").
+///
+/// - The cell (micro::PeriodicCell) holds grains of the specimen's kind (cell_of_specimen_kind)
+///   consolidated to -p I (consolidate_cell). Its strains count from there: the cell's
+///   deformation gradient is (I + gamma) F_c, F_c that of the consolidated cell.
+/// - Kinematics: gamma (non-symmetric, gamma_ij = u_i,j + eps_ij3 phi) is the deformation seen
+///   from the frame that turns with the micro-rotation phi, and the grains' mean rotation is
+///   held in that frame (PeriodicCell::set_rotation_hold): the skew part of gamma turns the
+///   cell against its grains and the stress's skew part answers. A periodic cell carries no
+///   curvature: the couple stress is m = B kappa with the bending modulus B of the parameters
+///   (by default that of the specimen's REV_5 at rest, docs/homogenization.md).
+/// - An evaluation drives the committed cell to the trial gamma as a DEM at the rate set by the
+///   inertial number: every step aims the rest of the way in the steps left, so the cell ends
+///   at the trial gamma exactly; the stress is the mean over the last `averaged_fraction` of
+///   the steps. The trial state is the cell at the end; commit() keeps it, revert() drops it.
+///   The answer depends only on the committed state and the trial kinematics.
+/// - Tangent: the affine (Voigt) contact tangent of the cell at the end of the drive
+///   (PeriodicCell::affine_tangent), dm/dkappa = B I; the FE²–DEM peers' choice with a
+///   periodic cell. It is stiffer than the cell's flow: Newton converges linearly on it.
+/// Units: SI per unit thickness.
+
+#include <Eigen/Core>
+#include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/micro/biaxial.h>
+#include <cosmic/micro/periodic_cell.h>
+#include <cosmic/micro/stress_servo.h>
+#include <cstdint>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <string>
+
+namespace cosmic::coupling {
+
+/// The rows of grains of a cell `columns` wide: even, at least 4, about as tall as wide.
+int cell_rows(int columns);
+
+/// A periodic cell `columns` grains wide and cell_rows(columns) tall, of the kind of grains of the
+/// specimen `specimen` describes: its lattice spacing (its box over its grain count), disorder,
+/// density, contact law, time step and blow-up limit; the tessellation's own seed `seed`. At
+/// rest and unloaded, F = I. Throws std::invalid_argument for bad parameters.
+micro::PeriodicCell cell_of_specimen_kind(const micro::BiaxialParameters& specimen, int columns,
+                                          std::uint64_t seed);
+
+/// How a cell is consolidated to -p I: the specimen's side-wall servo on both normals at a
+/// rate bounded by the specimen's consolidation inertial number, until, over a window of
+/// `window` steps, both mean normal stresses are within `tolerance` p of -p, the shear stress
+/// within it too, and the kinetic energy is below the specimen's consolidation bound.
+struct CellConsolidation {
+  double pressure = 1e5;         ///< p > 0 [Pa]
+  double inertial_number = 1e-3; ///< bounds the servo's strain rate
+  double tolerance = 1e-2;
+  double kinetic_energy = 1e-7; ///< of the fluctuations over p |det h|
+  long window = 500;
+  std::int64_t max_steps = 2000000;
+  micro::NormalStressServo servo;
+};
+
+/// Consolidates `cell` as `control` says; returns the steps taken. Throws std::runtime_error
+/// naming the miss if it is not consolidated within max_steps.
+std::int64_t consolidate_cell(micro::PeriodicCell& cell, const CellConsolidation& control);
+
+struct CellMaterialParameters {
+  double pressure = 1e5;           ///< the confinement the cell was consolidated to [Pa]
+  double inertial_number = 2.5e-3; ///< the drive's largest strain rate times d sqrt(rho/p)
+  long min_steps = 20;             ///< DEM steps of an evaluation, at least
+  /// An evaluation that would need more DEM steps fails (std::runtime_error) instead.
+  long max_steps = 2000000;
+  double averaged_fraction = 0.25; ///< of the steps whose mean stress is the answer, (0, 1]
+  double bending_modulus = 8.0;    ///< B of m = B kappa [N]
+  /// Throws std::invalid_argument naming the offending field.
+  void check() const;
+};
+
+/// What an evaluation gives.
+struct CellMaterialResponse {
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Zero(); ///< <T> [Pa]
+  Vec2 couple_stress{0, 0};                         ///< <m> [N/m]
+  /// d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
+  Eigen::Matrix<double, 6, 6> tangent = Eigen::Matrix<double, 6, 6>::Zero();
+  std::int64_t steps = 0; ///< DEM steps of the drive
+  int contacts = 0;       ///< at its end
+  double area_change = 0; ///< det(I + gamma) - 1 of the trial state
+};
+
+class CellMaterialPoint {
+public:
+  /// The material point of a consolidated cell (its current state is gamma = 0). Turns the
+  /// cell's rotation hold on. Throws std::invalid_argument for bad parameters.
+  CellMaterialPoint(micro::PeriodicCell consolidated, const CellMaterialParameters& parameters);
+
+  /// The trial state for the total kinematics `k` from the committed one. Throws
+  /// micro::BlowUp for a blow-up of the cell, std::runtime_error for a drive past max_steps
+  /// or a cell sheared too thin; the trial state is then the committed one.
+  CellMaterialResponse apply(const CosseratKinematics& k);
+  void commit();
+  void revert();
+
+  const CosseratKinematics& committed_kinematics() const { return committed_kinematics_; }
+  const micro::PeriodicCell& committed_cell() const { return committed_; }
+  const micro::PeriodicCell& trial_cell() const { return trial_; }
+  const CellMaterialParameters& parameters() const { return params_; }
+  /// The DEM steps the drive to `k` takes from the committed state.
+  long drive_steps(const CosseratKinematics& k) const;
+
+  /// The committed state (kinematics and cell) in native binary form; load() restores it into
+  /// a point built from the same consolidated cell and drops any trial state.
+  void save(std::ostream& os) const;
+  void load(std::istream& is);
+
+private:
+  /// The cell's deformation gradient at the kinematics k.
+  Eigen::Matrix2d cell_F(const CosseratKinematics& k) const;
+  CellMaterialParameters params_;
+  Eigen::Matrix2d consolidated_F_ = Eigen::Matrix2d::Identity();
+  double strain_rate_ = 0; ///< the drive's largest strain rate [1/s]
+  micro::PeriodicCell committed_, trial_;
+  CosseratKinematics committed_kinematics_, trial_kinematics_;
+};
+
+} // namespace cosmic::coupling

@@ -1,0 +1,186 @@
+// CellMaterialPoint: a periodic cell of the specimen's grains as a Cosserat material point
+// (cell_material_point.h, docs/method.md section 6.7).
+#include "cosmic/coupling/cell_material_point.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cosmic/micro/binary_io.h>
+#include <cosmic/micro/packing.h>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::coupling {
+
+namespace {
+constexpr char magic[9] = "COSMCMP1";
+constexpr std::uint32_t version = 1;
+
+void need(bool ok, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument("CellMaterialParameters: " + what);
+}
+
+/// The drive's strain rate for inertial number I: I / (d sqrt(rho / p)).
+double rate_of(double inertial, const micro::PeriodicCell& cell, double density, double p) {
+  return inertial / (cell.mean_diameter() * std::sqrt(density / p));
+}
+
+} // namespace
+
+int cell_rows(int columns) {
+  return std::max(4, 2 * static_cast<int>(std::lround(columns / std::sqrt(3.0))));
+}
+
+micro::PeriodicCell cell_of_specimen_kind(const micro::BiaxialParameters& bp, int columns,
+                                          std::uint64_t seed) {
+  if (columns < 3)
+    throw std::invalid_argument("a periodic cell needs at least 3 grains across (" +
+                                std::to_string(columns) + " given)");
+  micro::PeriodicPackingParameters pp;
+  pp.columns = columns;
+  pp.rows = cell_rows(columns);
+  // The specimen's lattice spacing: its box holds its grains, a^2 sqrt(3) / 2 each.
+  const double box = bp.width * bp.width * bp.height_to_width;
+  pp.spacing = std::sqrt(box / (bp.grains * std::sqrt(3.0) / 2));
+  pp.disorder = bp.disorder;
+  pp.seed = seed;
+  micro::PeriodicCellParameters cp;
+  cp.contact = bp.contact;
+  cp.density = bp.density;
+  cp.time_step = bp.time_step;
+  cp.time_step_fraction = bp.time_step_fraction;
+  cp.max_overlap_ratio = bp.max_overlap_ratio;
+  return micro::PeriodicCell(micro::periodic_voronoi_packing(pp), cp);
+}
+
+std::int64_t consolidate_cell(micro::PeriodicCell& cell, const CellConsolidation& c) {
+  const double p = c.pressure, dt = cell.time_step();
+  const double v_max = rate_of(c.inertial_number, cell, cell.parameters().density, p);
+  micro::NormalStressServo servo = c.servo;
+  std::int64_t steps = 0;
+  double miss = 0, ke = 0;
+  while (steps < c.max_steps) {
+    Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+    for (long s = 0; s < c.window; ++s, ++steps) {
+      const Eigen::Vector2d r = servo.rates(cell.stress(), p, cell.affine_stiffness(), dt, v_max);
+      cell.set_velocity_gradient(r.asDiagonal());
+      cell.step();
+      sum += cell.stress();
+    }
+    const Eigen::Matrix2d mean = sum / static_cast<double>(c.window);
+    miss = std::max({std::abs(mean(0, 0) + p), std::abs(mean(1, 1) + p),
+                     0.5 * std::abs(mean(0, 1) + mean(1, 0))}) /
+           p;
+    ke = cell.kinetic_energy() / (p * cell.area());
+    if (miss <= c.tolerance && ke <= c.kinetic_energy) {
+      cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
+      return steps;
+    }
+  }
+  std::ostringstream m;
+  m << "the periodic cell is not consolidated at -p in " << c.max_steps
+    << " steps (its stress misses by " << 100 * miss << " % of p, kinetic energy ratio " << ke
+    << ")";
+  throw std::runtime_error(m.str());
+}
+
+void CellMaterialParameters::check() const {
+  need(pressure > 0, "pressure must be > 0");
+  need(inertial_number > 0, "inertial_number must be > 0");
+  need(min_steps >= 1, "min_steps must be >= 1");
+  need(max_steps >= min_steps, "max_steps must be >= min_steps");
+  need(averaged_fraction > 0 && averaged_fraction <= 1, "averaged_fraction must lie in (0, 1]");
+  need(bending_modulus >= 0, "bending_modulus must be >= 0");
+}
+
+CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
+                                     const CellMaterialParameters& parameters)
+    : params_(parameters), committed_(std::move(consolidated)), trial_(committed_) {
+  params_.check();
+  committed_.set_velocity_gradient(Eigen::Matrix2d::Zero());
+  committed_.set_rotation_hold(true);
+  trial_ = committed_;
+  consolidated_F_ = Eigen::Matrix2d::Identity() + committed_.strain();
+  strain_rate_ = rate_of(params_.inertial_number, committed_, committed_.parameters().density,
+                         params_.pressure);
+}
+
+Eigen::Matrix2d CellMaterialPoint::cell_F(const CosseratKinematics& k) const {
+  return (Eigen::Matrix2d::Identity() + k.strain) * consolidated_F_;
+}
+
+long CellMaterialPoint::drive_steps(const CosseratKinematics& k) const {
+  const Eigen::Matrix2d F0 = Eigen::Matrix2d::Identity() + committed_.strain();
+  const Eigen::Matrix2d change = cell_F(k) * F0.inverse() - Eigen::Matrix2d::Identity();
+  const double steps =
+      std::ceil(change.cwiseAbs().maxCoeff() / (strain_rate_ * committed_.time_step()));
+  return std::max(params_.min_steps, static_cast<long>(std::min(steps, 9e18)));
+}
+
+CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k) {
+  trial_ = committed_;
+  trial_kinematics_ = committed_kinematics_;
+  const long n = drive_steps(k);
+  if (n > params_.max_steps) {
+    std::ostringstream m;
+    m << "the cell's drive to the trial strain needs " << n << " DEM steps (at most "
+      << params_.max_steps << ")";
+    throw std::runtime_error(m.str());
+  }
+  micro::PeriodicCell cell = committed_;
+  const Eigen::Matrix2d target = cell_F(k);
+  const double dt = cell.time_step();
+  const long averaged = std::max(1L, std::lround(params_.averaged_fraction * n));
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  for (long s = 0; s < n; ++s) {
+    // The rest of the way in the steps left: F += dt L F lands on the target at the last.
+    const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + cell.strain();
+    cell.set_velocity_gradient((target - F) * F.inverse() / ((n - s) * dt));
+    cell.step();
+    if (s >= n - averaged)
+      sum += cell.stress();
+  }
+  cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
+  CellMaterialResponse r;
+  r.stress = sum / static_cast<double>(averaged);
+  r.couple_stress = params_.bending_modulus * k.curvature;
+  r.tangent.topLeftCorner<4, 4>() = cell.affine_tangent();
+  r.tangent.bottomRightCorner<2, 2>() = params_.bending_modulus * Eigen::Matrix2d::Identity();
+  r.steps = n;
+  r.contacts = cell.contacts();
+  r.area_change = (Eigen::Matrix2d::Identity() + k.strain).determinant() - 1;
+  trial_ = std::move(cell);
+  trial_kinematics_ = k;
+  return r;
+}
+
+void CellMaterialPoint::commit() {
+  committed_ = trial_;
+  committed_kinematics_ = trial_kinematics_;
+}
+
+void CellMaterialPoint::revert() {
+  trial_ = committed_;
+  trial_kinematics_ = committed_kinematics_;
+}
+
+void CellMaterialPoint::save(std::ostream& os) const {
+  micro::binary::put_header(os, magic, version);
+  micro::binary::put(os, committed_kinematics_.strain);
+  micro::binary::put(os, committed_kinematics_.curvature);
+  committed_.save(os);
+}
+
+void CellMaterialPoint::load(std::istream& is) {
+  micro::binary::check_header(is, magic, version, "cell material point state");
+  CosseratKinematics k;
+  micro::binary::get(is, k.strain, "cell point strain");
+  micro::binary::get(is, k.curvature, "cell point curvature");
+  micro::PeriodicCell c = committed_;
+  c.load(is);
+  committed_ = std::move(c);
+  committed_kinematics_ = k;
+  revert();
+}
+
+} // namespace cosmic::coupling

@@ -1,0 +1,148 @@
+// The periodic cell as a Cosserat material point (cell_material_point.h, docs/method.md section
+// 6.7): consolidated, it carries -p I; an evaluation ends at the trial strain exactly and
+// depends only on the committed state; compressed, it stiffens within the affine bound; the
+// couple stress is B kappa; commit moves the reference; a saved point answers as the original.
+#include <cmath>
+#include <cosmic/coupling/cell_material_point.h>
+#include <gtest/gtest.h>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+using namespace cosmic;
+using coupling::CellMaterialParameters;
+using coupling::CellMaterialPoint;
+using coupling::CosseratKinematics;
+
+namespace {
+
+/// A cell 6 grains wide of the default specimen's kind, consolidated to its p (computed once).
+const micro::PeriodicCell& consolidated() {
+  static const micro::PeriodicCell cell = [] {
+    const micro::BiaxialParameters bp;
+    micro::PeriodicCell c = coupling::cell_of_specimen_kind(bp, 6, 11);
+    coupling::CellConsolidation control;
+    control.pressure = bp.pressure;
+    const auto steps = coupling::consolidate_cell(c, control);
+    std::cout << "consolidated " << c.size() << " grains in " << steps << " steps\n";
+    return c;
+  }();
+  return cell;
+}
+
+CellMaterialParameters parameters() {
+  CellMaterialParameters p;
+  p.pressure = micro::BiaxialParameters().pressure;
+  return p;
+}
+
+CosseratKinematics strain(double g11, double g12, double g21, double g22) {
+  CosseratKinematics k;
+  k.strain << g11, g12, g21, g22;
+  return k;
+}
+
+} // namespace
+
+TEST(CellMaterialPoint, ConsolidatedItCarriesTheConfinement) {
+  const micro::PeriodicCell& cell = consolidated();
+  const double p = parameters().pressure;
+  const Eigen::Matrix2d& T = cell.stress();
+  EXPECT_NEAR(T(0, 0), -p, 0.05 * p); // one step's stress; the window's mean is within 1 %
+  EXPECT_NEAR(T(1, 1), -p, 0.05 * p);
+  CellMaterialPoint point(cell, parameters());
+  const auto r = point.apply(CosseratKinematics{});
+  EXPECT_EQ(r.steps, parameters().min_steps);
+  EXPECT_NEAR(r.stress(0, 0), -p, 0.03 * p);
+  EXPECT_NEAR(r.stress(1, 1), -p, 0.03 * p);
+  EXPECT_NEAR(r.stress(0, 1), 0, 0.03 * p);
+  EXPECT_NEAR(r.stress(1, 0), 0, 0.03 * p);
+}
+
+TEST(CellMaterialPoint, EndsAtTheTrialStrainAndDependsOnlyOnTheCommittedState) {
+  CellMaterialPoint point(consolidated(), parameters());
+  const CosseratKinematics a = strain(1e-3, 2e-3, -1e-3, -3e-3), b = strain(-2e-3, 0, 0, 1e-3);
+  const auto ra = point.apply(a);
+  const Eigen::Matrix2d F_c = Eigen::Matrix2d::Identity() + consolidated().strain();
+  const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + point.trial_cell().strain();
+  EXPECT_LT((F - (Eigen::Matrix2d::Identity() + a.strain) * F_c).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_GT(ra.steps, parameters().min_steps);
+  EXPECT_EQ(ra.steps, point.drive_steps(a));
+  point.apply(b);
+  const auto again = point.apply(a);
+  EXPECT_EQ(again.stress, ra.stress);
+  EXPECT_EQ(again.tangent, ra.tangent);
+  point.revert();
+  EXPECT_EQ(point.apply(a).stress, ra.stress);
+  // The grains' mean rotation is held: the micro-rotation is the frame's.
+  EXPECT_NEAR(point.trial_cell().mean_rotation(), consolidated().mean_rotation(), 1e-12);
+}
+
+TEST(CellMaterialPoint, CompressedItStiffensWithinTheAffineBound) {
+  // Steps of -0.05 % in gamma22 with gamma11 held: T22 grows more negative, each step by less
+  // than the affine tangent of its start asks, and by more than nothing.
+  CellMaterialPoint point(consolidated(), parameters());
+  Eigen::Matrix4d C = consolidated().affine_tangent();
+  double T22 = point.apply(CosseratKinematics{}).stress(1, 1);
+  point.commit();
+  for (int s = 1; s <= 4; ++s) {
+    const auto r = point.apply(strain(0, 0, 0, -5e-4 * s));
+    const double dT = r.stress(1, 1) - T22, affine = -5e-4 * C(3, 3);
+    EXPECT_LT(dT, 0) << "step " << s;
+    EXPECT_GT(dT, 1.05 * affine) << "step " << s; // the stiff bound, within the noise
+    T22 = r.stress(1, 1);
+    C = r.tangent.topLeftCorner<4, 4>();
+    point.commit();
+  }
+  EXPECT_LT(T22, -1.2 * parameters().pressure);
+}
+
+TEST(CellMaterialPoint, CoupleStressIsTheBendingModulusTimesTheCurvature) {
+  CellMaterialPoint point(consolidated(), parameters());
+  CosseratKinematics k;
+  k.curvature = micro::Vec2(3.0, -2.0);
+  const auto r = point.apply(k);
+  const double B = parameters().bending_modulus;
+  EXPECT_DOUBLE_EQ(r.couple_stress.x(), 3.0 * B);
+  EXPECT_DOUBLE_EQ(r.couple_stress.y(), -2.0 * B);
+  EXPECT_DOUBLE_EQ(r.tangent(4, 4), B);
+  EXPECT_DOUBLE_EQ(r.tangent(5, 5), B);
+  EXPECT_EQ(r.tangent(4, 0), 0.0);
+  EXPECT_EQ(r.tangent(0, 4), 0.0);
+  EXPECT_EQ(r.steps, parameters().min_steps); // no strain to drive
+}
+
+TEST(CellMaterialPoint, CommitMovesTheReferenceAndASavedPointAnswersAsTheOriginal) {
+  CellMaterialPoint point(consolidated(), parameters());
+  const CosseratKinematics a = strain(0, 3e-3, 0, -2e-3), b = strain(5e-4, 5e-3, 0, -3e-3);
+  point.apply(a);
+  point.commit();
+  EXPECT_EQ(point.drive_steps(a), parameters().min_steps);
+  EXPECT_GT(point.drive_steps(b), parameters().min_steps);
+  std::stringstream state;
+  point.save(state);
+  CellMaterialPoint copy(consolidated(), parameters());
+  copy.load(state);
+  EXPECT_EQ(copy.committed_kinematics().strain, a.strain);
+  const auto r = point.apply(b), rc = copy.apply(b);
+  EXPECT_EQ(rc.stress, r.stress);
+  EXPECT_EQ(rc.steps, r.steps);
+  std::stringstream junk("COSMCMP1");
+  EXPECT_THROW(copy.load(junk), std::runtime_error);
+}
+
+TEST(CellMaterialPoint, RefusesBadParametersAndDrivesTooLong) {
+  CellMaterialParameters p = parameters();
+  p.averaged_fraction = 0;
+  EXPECT_THROW(CellMaterialPoint(consolidated(), p), std::invalid_argument);
+  p = parameters();
+  p.inertial_number = -1;
+  EXPECT_THROW(CellMaterialPoint(consolidated(), p), std::invalid_argument);
+  EXPECT_THROW(coupling::cell_of_specimen_kind(micro::BiaxialParameters(), 2, 1),
+               std::invalid_argument);
+  p = parameters();
+  p.max_steps = 100;
+  CellMaterialPoint point(consolidated(), p);
+  EXPECT_THROW(point.apply(strain(0, 0, 0, -0.05)), std::runtime_error);
+  EXPECT_EQ(point.trial_cell().strain(), consolidated().strain()); // left as committed
+}
