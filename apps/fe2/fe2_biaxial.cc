@@ -32,6 +32,7 @@
 #include "options.h"
 
 #include <chrono>
+#include <cosmic/fe2/dem_cell_model.h>
 #include <cosmic/fe2/dem_rev_model.h>
 #include <cosmic/fe2/source_specimen.h>
 #include <csignal>
@@ -225,13 +226,17 @@ int run(int argc, char** argv) {
   specimen.confining_pressure = dem.pressure;
   specimen.platen_displacement = -dem.final_strain * box_h;
 
-  auto* rev_model = dynamic_cast<fe2::DemRevModel*>(model.get());
+  // The DEM material points: REVs cut from the specimen (dem rev) or periodic cells of its
+  // kind of grains (dem cell); both read the consolidated specimen.
+  auto* rev_model = dynamic_cast<fe2::MicroscaleModel*>(model.get());
+  auto* revs = dynamic_cast<fe2::DemRevModel*>(model.get());
+  [[maybe_unused]] auto* cells = dynamic_cast<fe2::DemCellModel*>(model.get());
   if (rev_model)
     rev_model->set_communicator(comm);
   if (rev_model)
     rev_model->set_source(std::make_shared<const micro::Sample>(
                               micro::sample_from_snapshot(dem, source.snapshot, true)),
-                          micro::Vec2(source.box[0], source.box[2]));
+                          micro::Vec2(source.box[0], source.box[2]), dem);
 
   std::string error;
   bool collective = false; // the error was met by every rank at once
@@ -263,17 +268,15 @@ int run(int argc, char** argv) {
       }
       const auto n_points = dealii::Utilities::MPI::sum(problem.point_inputs().size(), comm);
       problem.pcout() << "Model '" << model->name() << "'"
-                      << (rev_model ? ", REV_" + std::to_string(rev_model->rev_size()) + " " +
-                                          coupling::to_string(rev_model->rev_parameters().boundary)
-                                    : "")
-                      << " at " << n_points << " quadrature points, " << steps.n_steps
+                      << (rev_model ? ", " + rev_model->description() : "") << " at " << n_points
+                      << " quadrature points, " << steps.n_steps
                       << " load steps to eps22 = " << -dem.final_strain << "\n";
-      if (rev_model) {
-        const auto near = dealii::Utilities::MPI::sum(rev_model->near_wall_points(), comm);
+      if (revs) {
+        const auto near = dealii::Utilities::MPI::sum(revs->near_wall_points(), comm);
         if (near > 0)
           problem.pcout() << "  " << near << " of them are nearer a wall than the REV radius and "
                           << "take the REV of the nearest grain whose REV lies inside the walls\n";
-        const auto held = dealii::Utilities::MPI::sum(rev_model->affine_fallback_points(), comm);
+        const auto held = dealii::Utilities::MPI::sum(revs->affine_fallback_points(), comm);
         if (held > 0)
           problem.pcout() << "  " << held << " of them have no equilibrium in their source state "
                           << "under that constraint and keep affine (D)\n";

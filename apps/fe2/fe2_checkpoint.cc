@@ -1,7 +1,7 @@
 #include "fe2_checkpoint.h"
 
 #include <cmath>
-#include <cosmic/fe2/dem_rev_model.h>
+#include <cosmic/fe2/microscale_model.h>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/checked_file.h>
 #include <cstring>
@@ -128,7 +128,7 @@ std::vector<std::string> differences(const std::string& was, const std::string& 
 } // namespace
 
 void write_fe2_checkpoint(const std::string& path, const CosseratProblem& problem,
-                          const fe2::DemRevModel* revs, const Fe2RunRecord& record) {
+                          const fe2::MicroscaleModel* revs, const Fe2RunRecord& record) {
   const MPI_Comm comm = problem.communicator();
   std::ostringstream nodal(std::ios::binary), points(std::ios::binary);
   const auto write_records = [](std::ostream& os, const std::vector<std::array<double, 4>>& v) {
@@ -186,7 +186,7 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
 }
 
 Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& parameters,
-                                 CosseratProblem& problem, fe2::DemRevModel* revs,
+                                 CosseratProblem& problem, fe2::MicroscaleModel* revs,
                                  bool allow_control_changes) {
   const MPI_Comm comm = problem.communicator();
   Fe2RunRecord record;

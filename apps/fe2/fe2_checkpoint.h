@@ -15,7 +15,7 @@
 #include <vector>
 
 namespace cosmic::fe2 {
-class DemRevModel;
+class MicroscaleModel;
 }
 
 namespace cosmic::macro {
@@ -32,7 +32,7 @@ struct Fe2RunRecord {
 
 /// Collective; rank 0 writes `path` atomically. `revs` may be null (a model without history).
 void write_fe2_checkpoint(const std::string& path, const CosseratProblem& problem,
-                          const fe2::DemRevModel* revs, const Fe2RunRecord& record);
+                          const fe2::MicroscaleModel* revs, const Fe2RunRecord& record);
 
 /// Collective: every rank reads `path`, checks it against `parameters` (ShortPRM of this
 /// run), and restores the converged solution of `problem` (after setup) and the committed
@@ -41,7 +41,7 @@ void write_fe2_checkpoint(const std::string& path, const CosseratProblem& proble
 /// (Newton, Load stepping, Linear solver, Output, the REV solver's entries of
 /// Material model/Dem rev but REV size, Boundary constraint and Stress definition).
 Fe2RunRecord read_fe2_checkpoint(const std::string& path, const std::string& parameters,
-                                 CosseratProblem& problem, fe2::DemRevModel* revs,
+                                 CosseratProblem& problem, fe2::MicroscaleModel* revs,
                                  bool allow_control_changes = false);
 
 } // namespace cosmic::macro

@@ -12,7 +12,7 @@
 namespace cosmic::macro {
 
 Fe2Response::Fe2Response(const CosseratProblem& problem, const BiaxialScenario& scenario,
-                         const fe2::DemRevModel* rev_model, double pressure)
+                         const fe2::MicroscaleModel* rev_model, double pressure)
     : problem_(problem), scenario_(scenario), rev_model_(rev_model), pressure_(pressure) {
   csv_ = "step,load_factor,eps11,eps22,eps_v,T11,T22,viscous_rms,coupling_rms,newton_iterations,"
          "cutbacks,"
@@ -122,7 +122,7 @@ Fe2Row Fe2Response::record(const LoadStepInfo& info) {
     const Eigen::Matrix4d added =
         problem_.viscous_modulus() * Eigen::Matrix4d::Identity() +
         problem_.regularization().couple_modulus * (Eigen::Matrix4d::Identity() - transpose);
-    const fe2::DemRevModel::NotElliptic lost = rev_model_->not_elliptic_points(added);
+    const fe2::MicroscaleModel::NotElliptic lost = rev_model_->not_elliptic_points(added);
     r.rev_not_elliptic = sum(lost.rev, comm);
     r.not_elliptic = sum(lost.with_added, comm);
     seen_ = t;

@@ -6,7 +6,7 @@
 #include "cosmic/macro/cosserat_problem.h"
 #include "cosmic/macro/load_stepping.h"
 
-#include <cosmic/fe2/dem_rev_model.h>
+#include <cosmic/fe2/microscale_model.h>
 #include <string>
 
 namespace cosmic::macro {
@@ -31,7 +31,7 @@ class Fe2Response {
 public:
   /// `rev_model` may be null (another material model): the REV columns stay 0.
   Fe2Response(const CosseratProblem& problem, const BiaxialScenario& scenario,
-              const fe2::DemRevModel* rev_model, double pressure);
+              const fe2::MicroscaleModel* rev_model, double pressure);
   /// The row of a converged step (collective: every rank calls it).
   Fe2Row record(const LoadStepInfo& info);
   const std::string& csv() const { return csv_; }
@@ -47,7 +47,7 @@ private:
 
   const CosseratProblem& problem_;
   const BiaxialScenario& scenario_;
-  const fe2::DemRevModel* rev_model_;
+  const fe2::MicroscaleModel* rev_model_;
   double pressure_;
   fe2::RevStatistics seen_; ///< totals up to the previous row
   std::string csv_, newton_csv_;

@@ -1,10 +1,12 @@
-# cosmic::fe2: the FE2 adapter, the REV material point as a macro constitutive model. It links
-# macro (deal.II); coupling itself stays free of deal.II. Static: every user calls
-# DemRevModel::set_source, which keeps the object file, and with it the model's registration
-# (a static initialiser), in the executable.
-add_library(cosmic_fe2 STATIC
+# cosmic::fe2: the FE2 adapters, the DEM material points (REVs, periodic cells) as macro
+# constitutive models. It links macro (deal.II); coupling itself stays free of deal.II. An
+# object library: every object file, and with it each model's registration (a static
+# initialiser), is in every executable that links it.
+add_library(cosmic_fe2 OBJECT
   src/basis_grains.cc
+  src/dem_cell_model.cc
   src/dem_rev_model.cc
+  src/microscale_model.cc
   src/rank_balance.cc
   src/source_specimen.cc
 )

@@ -1,6 +1,6 @@
 # Tests of the FE2 adapter (coupling/fe2) and of the fe2_biaxial app.
 set(_fe2_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
-add_executable(test_fe2 test_dem_rev_model.cc)
+add_executable(test_fe2 test_dem_rev_model.cc test_dem_cell_model.cc)
 target_link_libraries(test_fe2 PRIVATE cosmic::fe2 cosmic::test_common GTest::gtest_main cosmic::warnings)
 gtest_discover_tests(test_fe2 TEST_PREFIX fe2. DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "${_fe2_env}")
@@ -74,6 +74,33 @@ add_test(NAME app.fe2_biaxial.small_periodic_response
 set_tests_properties(app.fe2_biaxial.small_periodic_response PROPERTIES
                      FIXTURES_REQUIRED fe2_small_periodic)
 
+# The small run with a periodic cell at every point (apps/fe2/fe2_cell_small.prm, Model = dem
+# cell) to eps22 = -0.2 % in 2 steps, on 1 and 2 ranks: confined first row, compressed later
+# rows, 1 rank = 2 ranks to 1e-8 (each cell answers what it would on any rank). The shipped file
+# includes fe2_small.prm by its path from the repository root: apps/ is linked here.
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/apps ${work}/apps SYMBOLIC)
+foreach(np 1 2)
+  file(WRITE ${work}/cell_np${np}.prm "include ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_cell_small.prm\nsubsection DEM\n subsection Loading\n  set Final axial strain = 0.002\n end\nend\nsubsection Load stepping\n set Number of load steps = 2\nend\nsubsection Output\n set Directory = output/fe2_cell_np${np}\nend\n")
+endforeach()
+add_test(NAME app.fe2_biaxial.cell_np1
+         COMMAND $<TARGET_FILE:fe2_biaxial> ${work}/cell_np1.prm --overwrite
+         WORKING_DIRECTORY ${work})
+add_test(NAME app.fe2_biaxial.cell_np2
+         COMMAND ${COSMIC_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+                 $<TARGET_FILE:fe2_biaxial> ${work}/cell_np2.prm --overwrite
+         WORKING_DIRECTORY ${work})
+set_tests_properties(app.fe2_biaxial.cell_np1 PROPERTIES ENVIRONMENT "${_fe2_env}"
+                     FIXTURES_SETUP fe2_cell_np1 FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300)
+set_tests_properties(app.fe2_biaxial.cell_np2 PROPERTIES ENVIRONMENT "${_fe2_env}"
+                     FIXTURES_SETUP fe2_cell_np2 FIXTURES_REQUIRED fe2_cell_np1 TIMEOUT 300
+                     PROCESSORS 2)
+add_test(NAME app.fe2_biaxial.cell_response
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_response.py
+                 ${work}/output/fe2_cell_np1/response.csv ${work}/output/fe2_cell_np2/response.csv
+                 1e5)
+set_tests_properties(app.fe2_biaxial.cell_response PROPERTIES
+                     FIXTURES_REQUIRED "fe2_cell_np1;fe2_cell_np2")
+
 # Bad input is refused by name, with a non-zero exit.
 set(expect ${CMAKE_CURRENT_SOURCE_DIR}/../apps/expect_failure.sh)
 function(fe2_bad_prm name text)
@@ -93,6 +120,10 @@ fe2_bad_prm(quasi_static_tolerance "Material model/Dem rev/Quasi-static toleranc
             "subsection Material model\n subsection Dem rev\n  set Quasi-static tolerance = -1\n end\nend")
 fe2_bad_prm(descent_newton_interval "Material model/Dem rev/Descent Newton interval"
             "subsection Material model\n subsection Dem rev\n  set Descent Newton interval = 0\n end\nend")
+fe2_bad_prm(cell_width "Material model/Dem cell/Cell width"
+            "subsection Material model\n set Model = dem cell\n subsection Dem cell\n  set Cell width = 2\n end\nend")
+fe2_bad_prm(cell_averaged_fraction "Material model/Dem cell/Averaged fraction"
+            "subsection Material model\n set Model = dem cell\n subsection Dem cell\n  set Averaged fraction = 0\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
 add_test(NAME app.fe2_biaxial.refuses.folder_as_parameter_file
          COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:fe2_biaxial> ${work})

@@ -20,24 +20,8 @@ void check(bool ok, const std::string& entry, const std::string& what) {
     throw std::invalid_argument(std::string("input entry '") + section + entry + "': " + what);
 }
 
-/// d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2) into
-/// the tangent blocks of macro::ConstitutiveOutputs (constitutive_model.h).
 void store(const coupling::RevMaterialResponse& r, std::size_t q, macro::ConstitutiveOutputs& out) {
-  const auto& a = r.average;
-  const auto& C = r.tangent;
-  for (int i = 0; i < 2; ++i) {
-    out.couple_stress[q][i] = a.couple_stress(i);
-    for (int j = 0; j < 2; ++j) {
-      out.stress[q][i][j] = a.stress(i, j);
-      for (int k = 0; k < 2; ++k) {
-        out.dstress_dcurvature[q][i][j][k] = C(2 * i + j, 4 + k);
-        out.dcouple_dstrain[q][k][i][j] = C(4 + k, 2 * i + j);
-        for (int l = 0; l < 2; ++l)
-          out.dstress_dstrain[q][i][j][k][l] = C(2 * i + j, 2 * k + l);
-      }
-      out.dcouple_dcurvature[q][i][j] = C(4 + i, 4 + j);
-    }
-  }
+  store_response(r.average.stress, r.average.couple_stress, r.tangent, q, out);
 }
 
 /// Why a response cannot be used by the macro model (empty: it can).
@@ -369,15 +353,7 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
     throw std::logic_error("DemRevModel::evaluate: " + std::to_string(in.size()) + " inputs for " +
                            std::to_string(n) + " points");
   const auto t0 = std::chrono::steady_clock::now();
-  const auto kinematics = [&](std::size_t q) {
-    coupling::CosseratKinematics k;
-    for (int i = 0; i < 2; ++i) {
-      k.curvature(i) = in.curvature[q][i];
-      for (int j = 0; j < 2; ++j)
-        k.strain(i, j) = in.strain[q][i][j];
-    }
-    return k;
-  };
+  const auto kinematics = [&](std::size_t q) { return kinematics_of(in, q); };
   // The failure of point q, naming it, its kinematics and their committed ones.
   const auto describe = [&](std::size_t q, const std::string& why) {
     const auto& c = points_[q].committed_kinematics();
@@ -512,29 +488,22 @@ void DemRevModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitut
   statistics_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   statistics_.max_point_seconds = slowest;
-  totals_.evaluations += statistics_.evaluations;
-  totals_.newton_iterations += statistics_.newton_iterations;
-  totals_.fallbacks += statistics_.fallbacks;
-  totals_.quasi_static += statistics_.quasi_static;
-  totals_.flowing += statistics_.flowing;
-  totals_.dem_steps += statistics_.dem_steps;
-  totals_.seconds += statistics_.seconds;
-  totals_.max_point_seconds = std::max(totals_.max_point_seconds, slowest);
-  totals_.exported += statistics_.exported;
-  totals_.imported += statistics_.imported;
+  totals_.add(statistics_);
   if (!failure.empty())
     throw macro::ConstitutiveFailure(failure);
 }
 
 namespace {
-/// The ellipticity indicator of a response's tangent dT/dγ plus `added`; 1 (nothing lost) for a
-/// response without a finite tangent.
+/// The ellipticity indicator of a response's tangent dT/dγ plus `added`.
 double ellipticity_of(const coupling::RevMaterialResponse& r,
                       const Eigen::Matrix4d& added = Eigen::Matrix4d::Zero()) {
-  const Eigen::Matrix4d c = r.tangent.topLeftCorner<4, 4>() + added;
-  return c.allFinite() ? coupling::ellipticity(c).indicator : 1.0;
+  return ellipticity_indicator(r.tangent.topLeftCorner<4, 4>() + added);
 }
 } // namespace
+
+std::string DemRevModel::description() const {
+  return "REV_" + std::to_string(rev_size_) + " " + coupling::to_string(rev_.boundary);
+}
 
 std::vector<macro::PointField> DemRevModel::diagnostics() const {
   std::vector<macro::PointField> f = {{"rev_fallback", {}},    {"rev_quasi_static", {}},

@@ -23,6 +23,7 @@
 ///   every REV.
 
 #include <cosmic/coupling/rev_material_point.h>
+#include <cosmic/fe2/microscale_model.h>
 #include <cosmic/fe2/rank_balance.h>
 #include <cosmic/macro/constitutive_model.h>
 #include <cosmic/macro/field_output.h>
@@ -34,21 +35,7 @@
 
 namespace cosmic::fe2 {
 
-/// What the REVs of a rank did in the last evaluation.
-struct RevStatistics {
-  std::size_t evaluations = 0;
-  std::size_t newton_iterations = 0;
-  std::size_t fallbacks = 0;    ///< Newton refused: damped dynamics
-  std::size_t quasi_static = 0; ///< accepted within the quasi-static tolerance
-  std::size_t flowing = 0;      ///< no static state: the bounded flow answered (Flow iterations)
-  std::int64_t dem_steps = 0;   ///< of the dynamics (fallbacks, or solver dynamic)
-  double seconds = 0;           ///< wall time of the evaluation
-  double max_point_seconds = 0; ///< the slowest point
-  std::size_t exported = 0;     ///< points of this rank evaluated by another (Balance ranks)
-  std::size_t imported = 0;     ///< points of other ranks evaluated here
-};
-
-class DemRevModel : public macro::ConstitutiveModel {
+class DemRevModel : public MicroscaleModel {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm) override;
@@ -56,9 +43,13 @@ public:
   /// The consolidated specimen and the shift from the macro frame to its frame. Must be
   /// called before initialize().
   void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset);
+  void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset,
+                  const micro::BiaxialParameters&) override {
+    set_source(std::move(specimen), offset);
+  }
   /// Collective over `comm`: the ranks whose points this model's instances on the other ranks
   /// hold, for `Balance ranks`. Without it (or on one rank) every rank evaluates its own.
-  void set_communicator(MPI_Comm comm);
+  void set_communicator(MPI_Comm comm) override;
   /// Sets the parameters directly (tests and tools); `max_strain_increment` as the entry.
   void set_parameters(int rev_size, const coupling::RevMaterialParameters& rev, int threads,
                       double max_strain_increment = 0, bool balance_ranks = true);
@@ -76,11 +67,12 @@ public:
   void revert() override;
   std::string name() const override { return "dem rev"; }
 
-  std::size_t size() const { return points_.size(); }
+  std::size_t size() const override { return points_.size(); }
+  std::string description() const override;
   const coupling::RevMaterialPoint& point(std::size_t q) const { return points_[q]; }
   /// The committed state of point q (RevMaterialPoint::save / load), for checkpoints.
-  void save_point(std::size_t q, std::ostream& os) const { points_[q].save(os); }
-  void load_point(std::size_t q, std::istream& is) { points_[q].load(is); }
+  void save_point(std::size_t q, std::ostream& os) const override { points_[q].save(os); }
+  void load_point(std::size_t q, std::istream& is) override { points_[q].load(is); }
   int basis_grain(std::size_t q) const { return basis_[q]; }
   const coupling::RevMaterialResponse& response(std::size_t q) const { return responses_[q]; }
   const RevStatistics& last_statistics() const { return statistics_; }
@@ -89,17 +81,14 @@ public:
   /// rev_residual and rev_min_pivot_ratio of its last static solve (RevMaterialResponse), and
   /// rev_ellipticity, the ellipticity indicator of its tangent dT/dγ, with rev_not_elliptic
   /// (0/1: the indicator is <= 0; coupling/ellipticity.h, docs/method.md §4.5).
-  std::vector<macro::PointField> diagnostics() const;
+  std::vector<macro::PointField> diagnostics() const override;
   /// The points of this rank whose last tangent dT/dγ has lost ellipticity (indicator <= 0):
   /// `rev` of the REV's tangent alone, `with_added` of it plus `added` (e.g. the macro
   /// regularizations' share, rows and columns in the order 11, 12, 21, 22).
-  struct NotElliptic {
-    std::size_t rev = 0, with_added = 0;
-  };
-  NotElliptic not_elliptic_points(const Eigen::Matrix4d& added) const;
+  NotElliptic not_elliptic_points(const Eigen::Matrix4d& added) const override;
   /// Sums over every evaluation so far (rejected attempts included); max_point_seconds is the
   /// largest of any evaluation.
-  const RevStatistics& total_statistics() const { return totals_; }
+  const RevStatistics& total_statistics() const override { return totals_; }
   int rev_size() const { return rev_size_; }
   /// P or T: the points of this rank whose REV has no equilibrium in its source state under
   /// that constraint, and which therefore keep D.

@@ -1,0 +1,273 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cosmic/fe2/dem_cell_model.h>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace cosmic::fe2 {
+
+namespace {
+
+constexpr const char* section = "Material model/Dem cell/";
+
+void check(bool ok, const std::string& entry, const std::string& what) {
+  if (!ok)
+    throw std::invalid_argument(std::string("input entry '") + section + entry + "': " + what);
+}
+
+} // namespace
+
+void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
+  namespace P = dealii::Patterns;
+  const coupling::CellMaterialParameters d;
+  prm.declare_entry("Cell width", "8", P::Integer(),
+                    "Grains across a periodic cell (and about as many rows), >= 3: 8 holds 80 "
+                    "grains (docs/fe2.md, \"A periodic cell reaches the critical state\").");
+  prm.declare_entry("Distinct cells", "8", P::Integer(),
+                    "Tessellations consolidated for the points, >= 1; each point takes one by a "
+                    "hash of the specimen grain nearest to it.");
+  prm.declare_entry("Inertial number", std::to_string(d.inertial_number), P::Double(),
+                    "The rate of a cell's drive to its trial strain: the largest strain rate "
+                    "times d sqrt(rho / p), > 0 (quasi-static below about 1e-2; docs/fe2.md).");
+  prm.declare_entry("Min steps", std::to_string(d.min_steps), P::Integer(),
+                    "DEM steps of an evaluation at least, >= 1.");
+  prm.declare_entry("Max steps", std::to_string(d.max_steps), P::Integer(),
+                    "An evaluation that needs more DEM steps fails (the load step is cut "
+                    "back), >= Min steps.");
+  prm.declare_entry("Averaged fraction", std::to_string(d.averaged_fraction), P::Double(),
+                    "The stress answered is the mean over this last fraction of the drive's "
+                    "steps, in (0, 1].");
+  prm.declare_entry("Bending modulus", std::to_string(d.bending_modulus), P::Double(),
+                    "B [N] of m = B kappa: a periodic cell carries no curvature (the default is "
+                    "the bending modulus of the specimen's REV_5 at rest, docs/homogenization.md), "
+                    ">= 0.");
+  prm.declare_entry("Consolidation tolerance", "0.01", P::Double(),
+                    "The cells are consolidated until their mean normal stresses over 500 steps "
+                    "are within this fraction of p of -p, in (0, 0.1].");
+  prm.declare_entry("Max strain increment", "0.1", P::Double(),
+                    "A point asked a strain increment from its committed state whose largest "
+                    "component (|dgamma_ij|, |dkappa_j| times the mean grain diameter) exceeds "
+                    "this fails the evaluation at once, >= 0; 0: no limit.");
+  prm.declare_entry("Threads", "1", P::Integer(),
+                    "OpenMP threads per MPI rank for the cells of the rank, >= 1.");
+}
+
+void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
+  coupling::CellMaterialParameters c;
+  const int width = prm.get_integer("Cell width");
+  check(width >= 3, "Cell width", "must be >= 3, got " + std::to_string(width));
+  const int distinct = prm.get_integer("Distinct cells");
+  check(distinct >= 1, "Distinct cells", "must be >= 1, got " + std::to_string(distinct));
+  c.inertial_number = prm.get_double("Inertial number");
+  check(c.inertial_number > 0, "Inertial number", "must be > 0");
+  c.min_steps = prm.get_integer("Min steps");
+  check(c.min_steps >= 1, "Min steps", "must be >= 1");
+  c.max_steps = prm.get_integer("Max steps");
+  check(c.max_steps >= c.min_steps, "Max steps", "must be >= Min steps");
+  c.averaged_fraction = prm.get_double("Averaged fraction");
+  check(c.averaged_fraction > 0 && c.averaged_fraction <= 1, "Averaged fraction",
+        "must be in (0, 1]");
+  c.bending_modulus = prm.get_double("Bending modulus");
+  check(c.bending_modulus >= 0, "Bending modulus", "must be >= 0");
+  consolidation_tolerance_ = prm.get_double("Consolidation tolerance");
+  check(consolidation_tolerance_ > 0 && consolidation_tolerance_ <= 0.1, "Consolidation tolerance",
+        "must be in (0, 0.1]");
+  const double increment = prm.get_double("Max strain increment");
+  check(increment >= 0, "Max strain increment", "must be >= 0");
+  const int threads = prm.get_integer("Threads");
+  check(threads >= 1, "Threads", "must be >= 1");
+  set_parameters(width, distinct, c, threads, increment);
+}
+
+void DemCellModel::set_parameters(int width, int distinct,
+                                  const coupling::CellMaterialParameters& cell, int threads,
+                                  double max_strain_increment) {
+  width_ = width;
+  distinct_ = distinct;
+  cell_ = cell;
+  threads_ = threads;
+  max_strain_increment_ = max_strain_increment;
+}
+
+void DemCellModel::set_source(std::shared_ptr<const micro::Sample> specimen,
+                              const micro::Vec2& offset,
+                              const micro::BiaxialParameters& made_with) {
+  source_ = std::move(specimen);
+  offset_ = offset;
+  specimen_ = made_with;
+}
+
+std::string DemCellModel::description() const {
+  std::ostringstream s;
+  s << distinct_ << " periodic cells " << width_ << " grains wide";
+  if (!cells_.empty())
+    s << " (" << cells_.front().size() << " grains)";
+  return s.str();
+}
+
+void DemCellModel::initialize(std::size_t) {
+  throw std::logic_error("DemCellModel: initialize needs the positions of the points");
+}
+
+void DemCellModel::initialize(const std::vector<macro::Point<2>>& positions) {
+  if (!source_)
+    throw std::logic_error("DemCellModel: no source specimen (call set_source first)");
+  cell_.pressure = specimen_.pressure;
+  // The distinct cells, consolidated in parallel.
+  std::vector<std::unique_ptr<micro::PeriodicCell>> made(distinct_);
+  std::string error;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads_)
+  for (int k = 0; k < distinct_; ++k) {
+    try {
+      auto cell = std::make_unique<micro::PeriodicCell>(coupling::cell_of_specimen_kind(
+          specimen_, width_, specimen_.seed * static_cast<std::uint64_t>(distinct_) + k + 1));
+      coupling::CellConsolidation c;
+      c.pressure = specimen_.pressure;
+      c.inertial_number = specimen_.consolidation_inertial_number;
+      c.tolerance = consolidation_tolerance_;
+      c.kinetic_energy = specimen_.consolidation_kinetic_energy;
+      c.servo.gain = specimen_.servo_gain;
+      c.servo.integral_steps = specimen_.servo_integral_steps;
+      coupling::consolidate_cell(*cell, c);
+      made[k] = std::move(cell);
+    } catch (const std::exception& e) {
+#pragma omp critical(dem_cell_error)
+      if (error.empty())
+        error = "cell " + std::to_string(k) + ": " + e.what();
+    }
+  }
+  if (!error.empty())
+    throw std::invalid_argument("DemCellModel: " + error);
+  cells_.clear();
+  for (auto& c : made)
+    cells_.push_back(std::move(*c));
+  // Each point's cell: a hash of the nearest grain of the specimen.
+  const micro::Sample& s = *source_;
+  const std::size_t n = positions.size();
+  cell_of_.assign(n, 0);
+  points_.clear();
+  points_.reserve(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const micro::Vec2 x = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
+    int nearest = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (int g = 0; g < s.size(); ++g)
+      if (const double d = (s.position(g) - x).squaredNorm(); d < best) {
+        best = d;
+        nearest = g;
+      }
+    cell_of_[q] = static_cast<int>(micro::fnv1a64("grain " + std::to_string(nearest)) %
+                                   static_cast<std::uint64_t>(distinct_));
+    points_.emplace_back(cells_[cell_of_[q]], cell_);
+  }
+  responses_.assign(n, coupling::CellMaterialResponse{});
+}
+
+void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) {
+  const std::size_t n = points_.size();
+  if (in.size() != n)
+    throw std::logic_error("DemCellModel::evaluate: " + std::to_string(in.size()) + " inputs for " +
+                           std::to_string(n) + " points");
+  const auto t0 = std::chrono::steady_clock::now();
+  const double d = cells_.empty() ? 0.0 : cells_.front().mean_diameter();
+  const auto describe = [&](std::size_t q, const std::string& why) {
+    const auto& c = points_[q].committed_kinematics();
+    std::ostringstream os;
+    os << "cell at quadrature point " << q << " (" << in.position[q][0] << ", " << in.position[q][1]
+       << ") m, gamma (11 12 21 22) " << in.strain[q][0][0] << ' ' << in.strain[q][0][1] << ' '
+       << in.strain[q][1][0] << ' ' << in.strain[q][1][1] << " from " << c.strain(0, 0) << ' '
+       << c.strain(0, 1) << ' ' << c.strain(1, 0) << ' ' << c.strain(1, 1) << ": " << why;
+    return os.str();
+  };
+  statistics_ = RevStatistics{};
+  if (max_strain_increment_ > 0)
+    for (std::size_t q = 0; q < n; ++q) {
+      const coupling::CosseratKinematics k = kinematics_of(in, q);
+      const auto& c = points_[q].committed_kinematics();
+      const double increment = std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
+                                        d * (k.curvature - c.curvature).cwiseAbs().maxCoeff());
+      if (increment > max_strain_increment_)
+        throw macro::ConstitutiveFailure(
+            describe(q, "strain increment " + std::to_string(increment) +
+                            " from the committed state exceeds Max strain increment " +
+                            std::to_string(max_strain_increment_)));
+    }
+  std::vector<std::string> why(n);
+  std::vector<double> seconds(n, 0.0);
+  std::atomic<bool> failed{false};
+#pragma omp parallel for schedule(dynamic, 4) num_threads(threads_)
+  for (std::size_t q = 0; q < n; ++q) {
+    if (failed.load(std::memory_order_relaxed))
+      continue;
+    const auto s0 = std::chrono::steady_clock::now();
+    try {
+      responses_[q] = points_[q].apply(kinematics_of(in, q));
+    } catch (const std::exception& e) {
+      why[q] = e.what();
+      failed.store(true, std::memory_order_relaxed);
+    }
+    seconds[q] = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  }
+  std::string failure;
+  for (std::size_t q = 0; q < n; ++q) {
+    if (!why[q].empty() && failure.empty())
+      failure = describe(q, why[q]);
+    if (why[q].empty())
+      store_response(responses_[q].stress, responses_[q].couple_stress, responses_[q].tangent, q,
+                     out);
+    statistics_.evaluations += seconds[q] > 0;
+    statistics_.dem_steps += responses_[q].steps;
+    statistics_.max_point_seconds = std::max(statistics_.max_point_seconds, seconds[q]);
+  }
+  statistics_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  totals_.add(statistics_);
+  if (!failure.empty()) {
+    revert();
+    throw macro::ConstitutiveFailure(failure);
+  }
+}
+
+void DemCellModel::commit() {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t q = 0; q < points_.size(); ++q)
+    points_[q].commit();
+}
+
+void DemCellModel::revert() {
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::size_t q = 0; q < points_.size(); ++q)
+    points_[q].revert();
+}
+
+std::vector<macro::PointField> DemCellModel::diagnostics() const {
+  std::vector<macro::PointField> f = {{"cell_dem_steps", {}},
+                                      {"cell_contacts", {}},
+                                      {"cell_area_change", {}},
+                                      {"cell_ellipticity", {}}};
+  for (const auto& r : responses_) {
+    f[0].values.push_back(static_cast<double>(r.steps));
+    f[1].values.push_back(r.contacts);
+    f[2].values.push_back(r.area_change);
+    f[3].values.push_back(ellipticity_indicator(r.tangent.topLeftCorner<4, 4>()));
+  }
+  return f;
+}
+
+MicroscaleModel::NotElliptic DemCellModel::not_elliptic_points(const Eigen::Matrix4d& added) const {
+  NotElliptic n;
+  for (const auto& r : responses_) {
+    n.rev += ellipticity_indicator(r.tangent.topLeftCorner<4, 4>()) <= 0;
+    n.with_added += ellipticity_indicator(r.tangent.topLeftCorner<4, 4>() + added) <= 0;
+  }
+  return n;
+}
+
+COSMIC_REGISTER_CONSTITUTIVE_MODEL(DemCellModel, "dem cell",
+                                   "a periodic cell of the DEM specimen's kind of grains at every "
+                                   "quadrature point (FE2); needs the source specimen from the "
+                                   "FE2 app")
+
+} // namespace cosmic::fe2
