@@ -89,8 +89,10 @@ void CellMaterialParameters::check() const {
   need(inertial_number > 0, "inertial_number must be > 0");
   need(min_steps >= 1, "min_steps must be >= 1");
   need(max_steps >= min_steps, "max_steps must be >= min_steps");
+  need(relaxation_steps >= 0, "relaxation_steps must be >= 0");
   need(averaged_fraction > 0 && averaged_fraction <= 1, "averaged_fraction must lie in (0, 1]");
   need(bending_modulus >= 0, "bending_modulus must be >= 0");
+  need(tangent_strain > 0 && tangent_strain < 0.01, "tangent_strain must lie in (0, 0.01)");
 }
 
 CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
@@ -117,9 +119,32 @@ long CellMaterialPoint::drive_steps(const CosseratKinematics& k) const {
   return std::max(params_.min_steps, static_cast<long>(std::min(steps, 9e18)));
 }
 
-CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k) {
-  trial_ = committed_;
-  trial_kinematics_ = committed_kinematics_;
+Eigen::Matrix2d CellMaterialPoint::drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target,
+                                         long n) const {
+  const double dt = cell.time_step();
+  const long relax = params_.relaxation_steps;
+  const long averaged = std::max(
+      1L, std::lround(params_.averaged_fraction * static_cast<double>(relax > 0 ? relax : n)));
+  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
+  for (long s = 0; s < n; ++s) {
+    // The rest of the way in the steps left: F += dt L F lands on the target at the last.
+    const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + cell.strain();
+    cell.set_velocity_gradient((target - F) * F.inverse() / (static_cast<double>(n - s) * dt));
+    cell.step();
+    if (relax == 0 && s >= n - averaged)
+      sum += cell.stress();
+  }
+  cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
+  for (long s = 0; s < relax; ++s) {
+    cell.step();
+    if (s >= relax - averaged)
+      sum += cell.stress();
+  }
+  return sum / static_cast<double>(averaged);
+}
+
+CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k, bool tangent) {
+  revert();
   const long n = drive_steps(k);
   if (n > params_.max_steps) {
     std::ostringstream m;
@@ -128,25 +153,28 @@ CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k) {
     throw std::runtime_error(m.str());
   }
   micro::PeriodicCell cell = committed_;
-  const Eigen::Matrix2d target = cell_F(k);
-  const double dt = cell.time_step();
-  const long averaged = std::max(1L, std::lround(params_.averaged_fraction * n));
-  Eigen::Matrix2d sum = Eigen::Matrix2d::Zero();
-  for (long s = 0; s < n; ++s) {
-    // The rest of the way in the steps left: F += dt L F lands on the target at the last.
-    const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + cell.strain();
-    cell.set_velocity_gradient((target - F) * F.inverse() / ((n - s) * dt));
-    cell.step();
-    if (s >= n - averaged)
-      sum += cell.stress();
-  }
-  cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
   CellMaterialResponse r;
-  r.stress = sum / static_cast<double>(averaged);
+  r.stress = drive(cell, cell_F(k), n);
+  r.steps = n + params_.relaxation_steps;
   r.couple_stress = params_.bending_modulus * k.curvature;
-  r.tangent.topLeftCorner<4, 4>() = cell.affine_tangent();
   r.tangent.bottomRightCorner<2, 2>() = params_.bending_modulus * Eigen::Matrix2d::Identity();
-  r.steps = n;
+  if (!tangent) {
+    r.tangent.topLeftCorner<4, 4>().setConstant(std::numeric_limits<double>::quiet_NaN());
+  } else if (params_.tangent == CellTangent::affine) {
+    r.tangent.topLeftCorner<4, 4>() = cell.affine_tangent();
+  } else {
+    // Forward differences of this very answer: the same drive, its steps and relaxation, to
+    // gamma + h E_c from the committed state.
+    const double h = params_.tangent_strain;
+    for (int c = 0; c < 4; ++c) {
+      CosseratKinematics kc = k;
+      kc.strain(c / 2, c % 2) += h;
+      micro::PeriodicCell probe = committed_;
+      const Eigen::Matrix2d d = (drive(probe, cell_F(kc), n) - r.stress) / h;
+      r.tangent.block<4, 1>(0, c) << d(0, 0), d(0, 1), d(1, 0), d(1, 1);
+      r.steps += n + params_.relaxation_steps;
+    }
+  }
   r.contacts = cell.contacts();
   r.area_change = (Eigen::Matrix2d::Identity() + k.strain).determinant() - 1;
   trial_ = std::move(cell);

@@ -52,7 +52,7 @@ TEST(CellMaterialPoint, ConsolidatedItCarriesTheConfinement) {
   EXPECT_NEAR(T(1, 1), -p, 0.05 * p);
   CellMaterialPoint point(cell, parameters());
   const auto r = point.apply(CosseratKinematics{});
-  EXPECT_EQ(r.steps, parameters().min_steps);
+  EXPECT_EQ(r.steps, 5 * (parameters().min_steps + parameters().relaxation_steps));
   EXPECT_NEAR(r.stress(0, 0), -p, 0.03 * p);
   EXPECT_NEAR(r.stress(1, 1), -p, 0.03 * p);
   EXPECT_NEAR(r.stress(0, 1), 0, 0.03 * p);
@@ -66,8 +66,8 @@ TEST(CellMaterialPoint, EndsAtTheTrialStrainAndDependsOnlyOnTheCommittedState) {
   const Eigen::Matrix2d F_c = Eigen::Matrix2d::Identity() + consolidated().strain();
   const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + point.trial_cell().strain();
   EXPECT_LT((F - (Eigen::Matrix2d::Identity() + a.strain) * F_c).cwiseAbs().maxCoeff(), 1e-14);
-  EXPECT_GT(ra.steps, parameters().min_steps);
-  EXPECT_EQ(ra.steps, point.drive_steps(a));
+  EXPECT_GT(point.drive_steps(a), parameters().min_steps);
+  EXPECT_EQ(ra.steps, 5 * (point.drive_steps(a) + parameters().relaxation_steps)); // 4 probes
   point.apply(b);
   const auto again = point.apply(a);
   EXPECT_EQ(again.stress, ra.stress);
@@ -81,7 +81,9 @@ TEST(CellMaterialPoint, EndsAtTheTrialStrainAndDependsOnlyOnTheCommittedState) {
 TEST(CellMaterialPoint, CompressedItStiffensWithinTheAffineBound) {
   // Steps of -0.05 % in gamma22 with gamma11 held: T22 grows more negative, each step by less
   // than the affine tangent of its start asks, and by more than nothing.
-  CellMaterialPoint point(consolidated(), parameters());
+  CellMaterialParameters affine = parameters();
+  affine.tangent = coupling::CellTangent::affine;
+  CellMaterialPoint point(consolidated(), affine);
   Eigen::Matrix4d C = consolidated().affine_tangent();
   double T22 = point.apply(CosseratKinematics{}).stress(1, 1);
   point.commit();
@@ -97,6 +99,36 @@ TEST(CellMaterialPoint, CompressedItStiffensWithinTheAffineBound) {
   EXPECT_LT(T22, -1.2 * parameters().pressure);
 }
 
+TEST(CellMaterialPoint, ItsTangentPredictsItsAnswerAndTheAffineOneIsTooStiffInSpin) {
+  // From a committed state compressed by 0.3 %, the answers to a step of 2e-4 in a mixed
+  // direction and to 2e-5 more, against the first one's tangent's prediction. A spin of the cell
+  // against its held grains is resisted by about p (the stress's own term), the affine tangent says
+  // ten times more.
+  CellMaterialPoint point(consolidated(), parameters());
+  const CosseratKinematics base = strain(1e-3, 0, 0, -3e-3);
+  point.apply(base);
+  point.commit();
+  const CosseratKinematics mid = strain(1.2e-3, 1e-4, -0.5e-4, -3.2e-3),
+                           next = strain(1.22e-3, 1.1e-4, -0.55e-4, -3.22e-3);
+  const auto r0 = point.apply(mid), r1 = point.apply(next);
+  const Eigen::Matrix4d C = r0.tangent.topLeftCorner<4, 4>();
+  const Eigen::Matrix2d d = next.strain - mid.strain;
+  const Eigen::Vector4d predicted = C * Eigen::Vector4d(d(0, 0), d(0, 1), d(1, 0), d(1, 1));
+  const Eigen::Matrix2d change = r1.stress - r0.stress;
+  const Eigen::Vector4d actual(change(0, 0), change(0, 1), change(1, 0), change(1, 1));
+  EXPECT_LT((actual - predicted).norm(), 0.05 * actual.norm())
+      << "actual " << actual.transpose() << ", predicted " << predicted.transpose();
+  // Spin: gamma12 = -gamma21 = w, the skew stiffness (T12 - T21) / (2 w).
+  const auto skew = [](const Eigen::Matrix4d& c) {
+    return 0.5 * (c(1, 1) - c(1, 2) - c(2, 1) + c(2, 2));
+  };
+  const Eigen::Matrix4d A = point.trial_cell().affine_tangent();
+  const double p = parameters().pressure;
+  EXPECT_GT(skew(C), 0.2 * p);
+  EXPECT_LT(skew(C), 5 * p);
+  EXPECT_GT(skew(A), 5 * skew(C));
+}
+
 TEST(CellMaterialPoint, CoupleStressIsTheBendingModulusTimesTheCurvature) {
   CellMaterialPoint point(consolidated(), parameters());
   CosseratKinematics k;
@@ -109,7 +141,7 @@ TEST(CellMaterialPoint, CoupleStressIsTheBendingModulusTimesTheCurvature) {
   EXPECT_DOUBLE_EQ(r.tangent(5, 5), B);
   EXPECT_EQ(r.tangent(4, 0), 0.0);
   EXPECT_EQ(r.tangent(0, 4), 0.0);
-  EXPECT_EQ(r.steps, parameters().min_steps); // no strain to drive
+  EXPECT_EQ(r.steps, 5 * (parameters().min_steps + parameters().relaxation_steps)); // no strain
 }
 
 TEST(CellMaterialPoint, CommitMovesTheReferenceAndASavedPointAnswersAsTheOriginal) {

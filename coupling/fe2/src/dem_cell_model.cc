@@ -36,13 +36,23 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Max steps", std::to_string(d.max_steps), P::Integer(),
                     "An evaluation that needs more DEM steps fails (the load step is cut "
                     "back), >= Min steps.");
+  prm.declare_entry("Relaxation steps", std::to_string(d.relaxation_steps), P::Integer(),
+                    "Steps a cell is held at its trial strain after the drive, >= 0 (an 8-wide "
+                    "cell is crossed by the contact law's elastic wave in about 110 steps).");
   prm.declare_entry("Averaged fraction", std::to_string(d.averaged_fraction), P::Double(),
-                    "The stress answered is the mean over this last fraction of the drive's "
-                    "steps, in (0, 1].");
+                    "The stress answered is the mean over this last fraction of the relaxation's "
+                    "steps (of the drive's without relaxation), in (0, 1].");
   prm.declare_entry("Bending modulus", std::to_string(d.bending_modulus), P::Double(),
                     "B [N] of m = B kappa: a periodic cell carries no curvature (the default is "
                     "the bending modulus of the specimen's REV_5 at rest, docs/homogenization.md), "
                     ">= 0.");
+  prm.declare_entry("Tangent", "finite differences", P::Selection("finite differences|affine"),
+                    "dT/dgamma of a cell: finite differences (of its answer itself, four more "
+                    "drives: Newton converges as on an exact tangent) | affine (the contacts' "
+                    "Voigt bound, free, the FE2-DEM peers' choice: ten times too stiff against a "
+                    "spin of the cell, so that Newton converges linearly; docs/fe2.md).");
+  prm.declare_entry("Tangent strain", std::to_string(d.tangent_strain), P::Double(),
+                    "The strain step h of the finite differences, in (0, 0.01).");
   prm.declare_entry("Consolidation tolerance", "0.01", P::Double(),
                     "The cells are consolidated until their mean normal stresses over 500 steps "
                     "are within this fraction of p of -p, in (0, 0.1].");
@@ -66,9 +76,15 @@ void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(c.min_steps >= 1, "Min steps", "must be >= 1");
   c.max_steps = prm.get_integer("Max steps");
   check(c.max_steps >= c.min_steps, "Max steps", "must be >= Min steps");
+  c.relaxation_steps = prm.get_integer("Relaxation steps");
+  check(c.relaxation_steps >= 0, "Relaxation steps", "must be >= 0");
   c.averaged_fraction = prm.get_double("Averaged fraction");
   check(c.averaged_fraction > 0 && c.averaged_fraction <= 1, "Averaged fraction",
         "must be in (0, 1]");
+  c.tangent = prm.get("Tangent") == "affine" ? coupling::CellTangent::affine
+                                             : coupling::CellTangent::finite_differences;
+  c.tangent_strain = prm.get_double("Tangent strain");
+  check(c.tangent_strain > 0 && c.tangent_strain < 0.01, "Tangent strain", "must be in (0, 0.01)");
   c.bending_modulus = prm.get_double("Bending modulus");
   check(c.bending_modulus >= 0, "Bending modulus", "must be >= 0");
   consolidation_tolerance_ = prm.get_double("Consolidation tolerance");

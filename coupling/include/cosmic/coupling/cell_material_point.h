@@ -15,12 +15,15 @@
 ///   (by default that of the specimen's REV_5 at rest, docs/homogenization.md).
 /// - An evaluation drives the committed cell to the trial gamma as a DEM at the rate set by the
 ///   inertial number: every step aims the rest of the way in the steps left, so the cell ends
-///   at the trial gamma exactly; the stress is the mean over the last `averaged_fraction` of
-///   the steps. The trial state is the cell at the end; commit() keeps it, revert() drops it.
+///   at the trial gamma exactly. It is then held there for `relaxation_steps`; the stress is the
+///   mean over their last `averaged_fraction` (of the drive's steps without relaxation). The
+///   trial state is the cell at the end; commit() keeps it, revert() drops it.
 ///   The answer depends only on the committed state and the trial kinematics.
-/// - Tangent: the affine (Voigt) contact tangent of the cell at the end of the drive
-///   (PeriodicCell::affine_tangent), dm/dkappa = B I; the FE²–DEM peers' choice with a
-///   periodic cell. It is stiffer than the cell's flow: Newton converges linearly on it.
+/// - Tangent: by default forward differences of the answer itself (the same drive to
+///   gamma + h E_kl from the committed state: the map is smooth at h = 1e-5, docs/fe2.md), or
+///   the affine (Voigt) contact tangent of the cell at the end of the drive
+///   (PeriodicCell::affine_tangent), the FE²–DEM peers' choice, which is ten times too stiff
+///   against a spin of the cell; dm/dkappa = B I.
 /// Units: SI per unit thickness.
 
 #include <Eigen/Core>
@@ -64,14 +67,31 @@ struct CellConsolidation {
 /// naming the miss if it is not consolidated within max_steps.
 std::int64_t consolidate_cell(micro::PeriodicCell& cell, const CellConsolidation& control);
 
+/// The tangent dT/dγ a cell answers with.
+enum class CellTangent {
+  /// PeriodicCell::affine_tangent at the end of the drive: free, the FE²–DEM peers' choice,
+  /// but the stiff bound (ten times the cell's skew stiffness: Newton then converges linearly).
+  affine,
+  /// Forward differences of the answer itself (four more drives from the committed state).
+  finite_differences,
+};
+
 struct CellMaterialParameters {
   double pressure = 1e5;           ///< the confinement the cell was consolidated to [Pa]
   double inertial_number = 2.5e-3; ///< the drive's largest strain rate times d sqrt(rho/p)
   long min_steps = 20;             ///< DEM steps of an evaluation, at least
   /// An evaluation that would need more DEM steps fails (std::runtime_error) instead.
   long max_steps = 2000000;
-  double averaged_fraction = 0.25; ///< of the steps whose mean stress is the answer, (0, 1]
-  double bending_modulus = 8.0;    ///< B of m = B kappa [N]
+  /// Steps held at the trial strain after the drive (the velocity gradient zero), >= 0: about
+  /// 110 steps are one crossing of an 8-wide cell by the contact law's elastic wave, which a
+  /// short drive needs to answer with its equilibrium rather than its inertia.
+  long relaxation_steps = 200;
+  /// Of the relaxation's steps (or of the drive's, without relaxation) whose mean stress is the
+  /// answer, (0, 1].
+  double averaged_fraction = 0.5;
+  double bending_modulus = 8.0; ///< B of m = B kappa [N]
+  CellTangent tangent = CellTangent::finite_differences;
+  double tangent_strain = 1e-5; ///< h of the finite differences, in (0, 0.01)
   /// Throws std::invalid_argument naming the offending field.
   void check() const;
 };
@@ -82,7 +102,7 @@ struct CellMaterialResponse {
   Vec2 couple_stress{0, 0};                         ///< <m> [N/m]
   /// d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
   Eigen::Matrix<double, 6, 6> tangent = Eigen::Matrix<double, 6, 6>::Zero();
-  std::int64_t steps = 0; ///< DEM steps of the drive
+  std::int64_t steps = 0; ///< DEM steps of the drive and the relaxation
   int contacts = 0;       ///< at its end
   double area_change = 0; ///< det(I + gamma) - 1 of the trial state
 };
@@ -96,7 +116,8 @@ public:
   /// The trial state for the total kinematics `k` from the committed one. Throws
   /// micro::BlowUp for a blow-up of the cell, std::runtime_error for a drive past max_steps
   /// or a cell sheared too thin; the trial state is then the committed one.
-  CellMaterialResponse apply(const CosseratKinematics& k);
+  /// Without `tangent` the tangent's dT/dγ block is NaN (a residual-only evaluation).
+  CellMaterialResponse apply(const CosseratKinematics& k, bool tangent = true);
   void commit();
   void revert();
 
@@ -113,6 +134,9 @@ public:
   void load(std::istream& is);
 
 private:
+  /// Drives `cell` (the committed one, copied) to the deformation gradient `target` in n steps
+  /// and relaxes it there: the answer's stress.
+  Eigen::Matrix2d drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target, long n) const;
   /// The cell's deformation gradient at the kinematics k.
   Eigen::Matrix2d cell_F(const CosseratKinematics& k) const;
   CellMaterialParameters params_;
