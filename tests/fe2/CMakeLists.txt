@@ -75,12 +75,12 @@ set_tests_properties(app.fe2_biaxial.small_periodic_response PROPERTIES
                      FIXTURES_REQUIRED fe2_small_periodic)
 
 # The small run with a periodic cell at every point (apps/fe2/fe2_cell_small.prm, Model = dem
-# cell) to eps22 = -0.2 % in 2 steps, on 1 and 2 ranks: confined first row, compressed later
+# cell) to eps22 = -0.3 % in 3 steps, on 1 and 2 ranks: confined first row, compressed later
 # rows, 1 rank = 2 ranks to 1e-8 (each cell answers what it would on any rank). The shipped file
 # includes fe2_small.prm by its path from the repository root: apps/ is linked here.
 file(CREATE_LINK ${PROJECT_SOURCE_DIR}/apps ${work}/apps SYMBOLIC)
 foreach(np 1 2)
-  file(WRITE ${work}/cell_np${np}.prm "include ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_cell_small.prm\nsubsection DEM\n subsection Loading\n  set Final axial strain = 0.002\n end\nend\nsubsection Load stepping\n set Number of load steps = 2\nend\nsubsection Output\n set Directory = output/fe2_cell_np${np}\nend\n")
+  file(WRITE ${work}/cell_np${np}.prm "include ${PROJECT_SOURCE_DIR}/apps/fe2/fe2_cell_small.prm\nsubsection DEM\n subsection Loading\n  set Final axial strain = 0.003\n end\nend\nsubsection Load stepping\n set Number of load steps = 3\nend\nsubsection Output\n set Directory = output/fe2_cell_np${np}\nend\n")
 endforeach()
 add_test(NAME app.fe2_biaxial.cell_np1
          COMMAND $<TARGET_FILE:fe2_biaxial> ${work}/cell_np1.prm --overwrite
@@ -147,6 +147,17 @@ foreach(np_stop 1 2)
                        ENVIRONMENT "${_fe2_env}" FIXTURES_REQUIRED fe2_small_np1 TIMEOUT 300
                        PROCESSORS ${np_stop})
 endforeach()
+# The same with periodic cells: their committed states travel in the checkpoint (stopped on
+# 2 ranks, restarted on 1).
+add_test(NAME app.fe2_biaxial.restart_cells_np2_to_np1
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh $<TARGET_FILE:fe2_biaxial>
+                 ${COSMIC_MPIEXEC} ${work}/cell_np1.prm ${work} 2 1
+                 ${work}/output/fe2_cell_np1/response.csv
+                 ${CMAKE_CURRENT_SOURCE_DIR}/check_response.py cells
+         WORKING_DIRECTORY ${work})
+set_tests_properties(app.fe2_biaxial.restart_cells_np2_to_np1 PROPERTIES
+                     ENVIRONMENT "${_fe2_env}" FIXTURES_REQUIRED fe2_cell_np1 TIMEOUT 300
+                     PROCESSORS 2)
 add_test(NAME app.fe2_biaxial.signal_checkpoint_restart
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signal_restart.sh $<TARGET_FILE:fe2_biaxial>
                  ${COSMIC_MPIEXEC} ${small} ${work}

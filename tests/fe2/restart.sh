@@ -8,10 +8,11 @@
 #      control and --change-controls allows it (listed); a mesh entry is refused even then;
 #   3. a corrupted checkpoint is refused (checksum), and the folder's results stay as they were.
 # Usage: restart.sh <fe2_biaxial> <mpirun> <small.prm> <work dir> <NP_STOP> <NP_RESTART>
-#                   <reference response.csv> <check_response.py>
+#                   <reference response.csv> <check_response.py> [NAME]
+# (NAME tells the files of runs of another input apart in the same work dir.)
 set -u
 app="$1"; mpirun="$2"; small="$3"; work="$4"; np_stop="$5"; np_restart="$6"; ref="$7"; check="$8"
-name="restart_${np_stop}_${np_restart}"
+name="restart_${np_stop}_${np_restart}${9:+_$9}"
 out="$work/output/fe2_$name"
 prm="$work/$name.prm"
 rm -rf "$out"

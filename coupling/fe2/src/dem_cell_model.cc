@@ -51,6 +51,10 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "drives: Newton converges as on an exact tangent) | affine (the contacts' "
                     "Voigt bound, free, the FE2-DEM peers' choice: ten times too stiff against a "
                     "spin of the cell, so that Newton converges linearly; docs/fe2.md).");
+  prm.declare_entry("Tangent per step", "false", P::Bool(),
+                    "The cells' tangents of the first evaluation of a load step serve its later "
+                    "Newton iterations (a modified Newton: each iteration then costs one drive "
+                    "per cell instead of five with finite differences).");
   prm.declare_entry("Tangent strain", std::to_string(d.tangent_strain), P::Double(),
                     "The strain step h of the finite differences, in (0, 0.01).");
   prm.declare_entry("Consolidation tolerance", "0.01", P::Double(),
@@ -94,12 +98,13 @@ void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
   check(increment >= 0, "Max strain increment", "must be >= 0");
   const int threads = prm.get_integer("Threads");
   check(threads >= 1, "Threads", "must be >= 1");
-  set_parameters(width, distinct, c, threads, increment);
+  set_parameters(width, distinct, c, threads, increment, prm.get_bool("Tangent per step"));
 }
 
 void DemCellModel::set_parameters(int width, int distinct,
                                   const coupling::CellMaterialParameters& cell, int threads,
-                                  double max_strain_increment) {
+                                  double max_strain_increment, bool tangent_per_step) {
+  tangent_per_step_ = tangent_per_step;
   width_ = width;
   distinct_ = distinct;
   cell_ = cell;
@@ -213,13 +218,16 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
   std::vector<std::string> why(n);
   std::vector<double> seconds(n, 0.0);
   std::atomic<bool> failed{false};
+  const bool fresh = !(tangent_per_step_ && have_tangents_);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_)
   for (std::size_t q = 0; q < n; ++q) {
     if (failed.load(std::memory_order_relaxed))
       continue;
     const auto s0 = std::chrono::steady_clock::now();
     try {
-      responses_[q] = points_[q].apply(kinematics_of(in, q));
+      responses_[q] = points_[q].apply(kinematics_of(in, q), fresh);
+      if (!fresh)
+        responses_[q].tangent.topLeftCorner<4, 4>() = step_tangents_[q];
     } catch (const std::exception& e) {
       why[q] = e.what();
       failed.store(true, std::memory_order_relaxed);
@@ -240,6 +248,12 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
   statistics_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   totals_.add(statistics_);
+  if (failure.empty() && fresh && tangent_per_step_) {
+    step_tangents_.resize(n);
+    for (std::size_t q = 0; q < n; ++q)
+      step_tangents_[q] = responses_[q].tangent.topLeftCorner<4, 4>();
+    have_tangents_ = true;
+  }
   if (!failure.empty()) {
     revert();
     throw macro::ConstitutiveFailure(failure);
@@ -247,12 +261,14 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
 }
 
 void DemCellModel::commit() {
+  have_tangents_ = false;
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t q = 0; q < points_.size(); ++q)
     points_[q].commit();
 }
 
 void DemCellModel::revert() {
+  have_tangents_ = false;
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t q = 0; q < points_.size(); ++q)
     points_[q].revert();

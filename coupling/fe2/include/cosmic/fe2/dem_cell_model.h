@@ -10,8 +10,9 @@
 ///   specimen grain nearest to it: the choice depends on where the point is, not on the rank
 ///   that holds it.
 /// - Kinematics: the point's gamma and kappa (total, from the consolidated state) drive its
-///   cell as a DEM at the `Inertial number`; it answers <T>, <m> = B kappa and the affine
-///   tangent.
+///   cell as a DEM at the `Inertial number`; it answers <T>, <m> = B kappa and its tangent
+///   (`Tangent`), at every evaluation or, with `Tangent per step`, at the first of each load
+///   step only (the later ones reuse it: a modified Newton).
 /// - Points of a rank are evaluated in parallel with OpenMP (`Threads`). A blow-up, a drive
 ///   longer than `Max steps` or a strain increment above `Max strain increment` is a
 ///   ConstitutiveFailure naming the point: the load step is cut back. commit() / revert() reach
@@ -30,7 +31,7 @@ public:
   void parse_parameters(dealii::ParameterHandler& prm) override;
   /// The parameters directly (tests and tools).
   void set_parameters(int width, int distinct, const coupling::CellMaterialParameters& cell,
-                      int threads, double max_strain_increment = 0);
+                      int threads, double max_strain_increment = 0, bool tangent_per_step = false);
 
   void set_source(std::shared_ptr<const micro::Sample> specimen, const micro::Vec2& offset,
                   const micro::BiaxialParameters& made_with) override;
@@ -66,6 +67,11 @@ private:
   int width_ = 8, distinct_ = 8, threads_ = 1;
   double max_strain_increment_ = 0;
   double consolidation_tolerance_ = 0.01;
+  /// `Tangent per step`: the tangents of the first evaluation after a commit or revert serve
+  /// the later ones of the step (a modified Newton).
+  bool tangent_per_step_ = false;
+  bool have_tangents_ = false;
+  std::vector<Eigen::Matrix4d> step_tangents_;
   coupling::CellMaterialParameters cell_;
   std::vector<micro::PeriodicCell> cells_;
   std::vector<int> cell_of_;
