@@ -54,6 +54,10 @@ micro::PeriodicCell cell_of_specimen_kind(const micro::BiaxialParameters& bp, in
 }
 
 std::int64_t consolidate_cell(micro::PeriodicCell& cell, const CellConsolidation& c) {
+  if (!(c.pressure > 0) || !(c.inertial_number > 0) || !(c.tolerance > 0) ||
+      !(c.kinetic_energy > 0) || c.window < 1 || c.max_steps < c.window)
+    throw std::invalid_argument("CellConsolidation: pressure, inertial_number, tolerance and "
+                                "kinetic_energy must be > 0, window >= 1, max_steps >= window");
   const double p = c.pressure, dt = cell.time_step();
   const double v_max = rate_of(c.inertial_number, cell, cell.parameters().density, p);
   micro::NormalStressServo servo = c.servo;
@@ -145,6 +149,9 @@ Eigen::Matrix2d CellMaterialPoint::drive(micro::PeriodicCell& cell, const Eigen:
 
 CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k, bool tangent) {
   revert();
+  if (!k.strain.allFinite() || !k.curvature.allFinite() ||
+      !((Eigen::Matrix2d::Identity() + k.strain).determinant() > 0))
+    throw std::runtime_error("the cell cannot take a strain that is not finite or inverts it");
   const long n = drive_steps(k);
   if (n > params_.max_steps) {
     std::ostringstream m;
@@ -161,7 +168,18 @@ CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k, bool 
   if (!tangent) {
     r.tangent.topLeftCorner<4, 4>().setConstant(std::numeric_limits<double>::quiet_NaN());
   } else if (params_.tangent == CellTangent::affine) {
-    r.tangent.topLeftCorner<4, 4>() = cell.affine_tangent();
+    // The cell's tangent is to an increment dH of the current state, dF = dH F; here
+    // dF = dgamma F_c, so dH = dgamma (I + gamma)^-1: dT/dgamma_kl = sum_m C(ij, km) M_lm.
+    const Eigen::Matrix4d C = cell.affine_tangent();
+    const Eigen::Matrix2d M = (Eigen::Matrix2d::Identity() + k.strain).inverse();
+    for (int row = 0; row < 4; ++row)
+      for (int kk = 0; kk < 2; ++kk)
+        for (int l = 0; l < 2; ++l) {
+          double v = 0;
+          for (int m = 0; m < 2; ++m)
+            v += C(row, 2 * kk + m) * M(l, m);
+          r.tangent(row, 2 * kk + l) = v;
+        }
   } else {
     // Forward differences of this very answer: the same drive, its steps and relaxation, to
     // gamma + h E_c from the committed state.

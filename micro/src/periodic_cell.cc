@@ -312,7 +312,7 @@ void PeriodicCell::deform_affinely(const Eigen::Matrix2d& A) {
 
 namespace {
 constexpr char cell_magic[9] = "COSMCEL1";
-constexpr std::uint32_t cell_version = 1;
+constexpr std::uint32_t cell_version = 2; // 2: field by field
 } // namespace
 
 void PeriodicCell::save(std::ostream& os) const {
@@ -325,7 +325,15 @@ void PeriodicCell::save(std::ostream& os) const {
   binary::put(os, theta_);
   binary::put(os, omega_);
   binary::put(os, wraps_);
-  binary::put(os, pairs_);
+  // Field by field: the structs' padding is not written.
+  std::vector<std::int32_t> pair_ij;
+  std::vector<double> pair_n;
+  for (const Pair& p : pairs_) {
+    pair_ij.insert(pair_ij.end(), {p.i, p.j});
+    pair_n.insert(pair_n.end(), {p.n.x(), p.n.y()});
+  }
+  binary::put(os, pair_ij);
+  binary::put(os, pair_n);
   binary::put(os, built_x_);
   binary::put(os, built_F_);
   binary::put(os, steps_);
@@ -335,7 +343,11 @@ void PeriodicCell::save(std::ostream& os) const {
   // The forces of the last step, which its dampers took at the half step's velocities.
   binary::put(os, f_);
   binary::put(os, torque_);
-  binary::put(os, records_);
+  std::vector<double> records;
+  for (const ContactRecord& c : records_)
+    records.insert(records.end(), {c.normal.x(), c.normal.y(), c.branch.x(), c.branch.y(),
+                                   c.force.x(), c.force.y(), c.stiffness});
+  binary::put(os, records);
   binary::put(os, stress_);
   binary::put(os, stiffness_);
   binary::put(os, static_cast<std::int32_t>(contacts_));
@@ -356,7 +368,15 @@ void PeriodicCell::load(std::istream& is) {
   binary::get(is, c.theta_, "cell rotations");
   binary::get(is, c.omega_, "cell angular velocities");
   binary::get(is, c.wraps_, "cell wraps");
-  binary::get(is, c.pairs_, "cell pairs");
+  std::vector<std::int32_t> pair_ij;
+  std::vector<double> pair_n;
+  binary::get(is, pair_ij, "cell pairs");
+  binary::get(is, pair_n, "cell pair images");
+  if (pair_ij.size() != pair_n.size())
+    throw std::runtime_error("periodic cell state: pairs and images of different counts");
+  c.pairs_.clear();
+  for (std::size_t k = 0; k + 1 < pair_ij.size(); k += 2)
+    c.pairs_.push_back({pair_ij[k], pair_ij[k + 1], Vec2(pair_n[k], pair_n[k + 1])});
   binary::get(is, c.built_x_, "cell list centres");
   binary::get(is, c.built_F_, "cell list F");
   binary::get(is, c.steps_, "cell steps");
@@ -367,7 +387,14 @@ void PeriodicCell::load(std::istream& is) {
   c.hold_rotation_ = hold != 0;
   binary::get(is, c.f_, "cell forces");
   binary::get(is, c.torque_, "cell torques");
-  binary::get(is, c.records_, "cell contacts");
+  std::vector<double> records;
+  binary::get(is, records, "cell contacts");
+  if (records.size() % 7 != 0)
+    throw std::runtime_error("periodic cell state: a truncated contact record");
+  c.records_.clear();
+  for (std::size_t k = 0; k < records.size(); k += 7)
+    c.records_.push_back({Vec2(records[k], records[k + 1]), Vec2(records[k + 2], records[k + 3]),
+                          Vec2(records[k + 4], records[k + 5]), records[k + 6]});
   binary::get(is, c.stress_, "cell stress");
   binary::get(is, c.stiffness_, "cell stiffness");
   std::int32_t contacts = 0;

@@ -5,6 +5,7 @@
 // name.
 #include "common/relaxed_packing.h"
 
+#include <cmath>
 #include <cosmic/fe2/dem_cell_model.h>
 #include <gtest/gtest.h>
 
@@ -113,6 +114,15 @@ TEST(DemCellModel, ADriveTooLongIsAConstitutiveFailureThatLeavesNoTrace) {
   m.evaluate(small, out);
   const Eigen::Matrix2d before = m.point(0).trial_cell().stress();
   EXPECT_THROW(m.evaluate(inputs(x, -0.05, 0), out), macro::ConstitutiveFailure);
+  for (std::size_t q = 0; q < x.size(); ++q) // the committed states are untouched
+    EXPECT_EQ(m.point(q).committed_kinematics().strain, Eigen::Matrix2d::Zero());
+  // A strain that is not a number, or that inverts the cell, is refused.
+  auto nan = small;
+  nan.strain[0][1][1] = std::nan("");
+  EXPECT_THROW(m.evaluate(nan, out), macro::ConstitutiveFailure);
+  auto inverted = small;
+  inverted.strain[1][0][0] = -1.5;
+  EXPECT_THROW(m.evaluate(inverted, out), macro::ConstitutiveFailure);
   m.evaluate(small, out);
   EXPECT_EQ(m.point(0).trial_cell().stress(), before);
   m.commit();
@@ -133,4 +143,48 @@ TEST(DemCellModel, RefusesBadEntriesByName) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(DemCellModel, TangentPerStepServesTheStepAndIsFreshAfterCommitOrRevert) {
+  // With Tangent per step, the second evaluation of a step answers its own stress with the
+  // first one's tangent; after commit (and after revert) the tangent is the finite difference
+  // at the new point, as a point driven directly gives it.
+  const auto x = positions();
+  fe2::DemCellModel m;
+  m.set_parameters(5, 3, coupling::CellMaterialParameters{}, 1, 0, true);
+  m.set_source(source(), micro::Vec2(0, 0), specimen());
+  m.initialize(x);
+  macro::ConstitutiveOutputs first, second, after;
+  first.resize(x.size());
+  second.resize(x.size());
+  after.resize(x.size());
+  const auto a = inputs(x, -1e-3, 0), b = inputs(x, -1.2e-3, 1e-4);
+  m.evaluate(a, first);
+  m.evaluate(b, second);
+  const auto direct = [&](std::size_t q, const macro::ConstitutiveInputs& in,
+                          const coupling::CosseratKinematics& from) {
+    coupling::CellMaterialPoint p(m.cells()[m.cell_of_point(q)],
+                                  coupling::CellMaterialParameters{});
+    if ((from.strain.array() != 0).any()) {
+      p.apply(from);
+      p.commit();
+    }
+    return p.apply(fe2::kinematics_of(in, q));
+  };
+  for (std::size_t q = 0; q < x.size(); ++q) {
+    EXPECT_EQ(second.dstress_dstrain[q][1][1][1][1], first.dstress_dstrain[q][1][1][1][1]);
+    EXPECT_EQ(second.stress[q][1][1], direct(q, b, {}).stress(1, 1)) << "point " << q;
+  }
+  // A revert: the tangent is fresh again.
+  m.revert();
+  m.evaluate(b, after);
+  for (std::size_t q = 0; q < x.size(); ++q)
+    EXPECT_EQ(after.dstress_dstrain[q][1][1][1][1], direct(q, b, {}).tangent(3, 3));
+  // A commit at b, then c: the tangent is that of c from b.
+  m.commit();
+  const auto c = inputs(x, -1.4e-3, 2e-4);
+  m.evaluate(c, after);
+  for (std::size_t q = 0; q < x.size(); ++q)
+    EXPECT_EQ(after.dstress_dstrain[q][1][1][1][1],
+              direct(q, c, fe2::kinematics_of(b, q)).tangent(3, 3));
 }

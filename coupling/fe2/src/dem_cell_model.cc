@@ -70,10 +70,12 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
 
 void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
   coupling::CellMaterialParameters c;
-  const int width = prm.get_integer("Cell width");
-  check(width >= 3, "Cell width", "must be >= 3, got " + std::to_string(width));
-  const int distinct = prm.get_integer("Distinct cells");
-  check(distinct >= 1, "Distinct cells", "must be >= 1, got " + std::to_string(distinct));
+  const long width = prm.get_integer("Cell width");
+  check(width >= 3 && width <= 1000, "Cell width",
+        "must be in [3, 1000], got " + std::to_string(width));
+  const long distinct = prm.get_integer("Distinct cells");
+  check(distinct >= 1 && distinct <= 100000, "Distinct cells",
+        "must be in [1, 100000], got " + std::to_string(distinct));
   c.inertial_number = prm.get_double("Inertial number");
   check(c.inertial_number > 0, "Inertial number", "must be > 0");
   c.min_steps = prm.get_integer("Min steps");
@@ -96,14 +98,22 @@ void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
         "must be in (0, 0.1]");
   const double increment = prm.get_double("Max strain increment");
   check(increment >= 0, "Max strain increment", "must be >= 0");
-  const int threads = prm.get_integer("Threads");
-  check(threads >= 1, "Threads", "must be >= 1");
-  set_parameters(width, distinct, c, threads, increment, prm.get_bool("Tangent per step"));
+  const long threads = prm.get_integer("Threads");
+  check(threads >= 1 && threads <= 1024, "Threads", "must be in [1, 1024]");
+  set_parameters(static_cast<int>(width), static_cast<int>(distinct), c, static_cast<int>(threads),
+                 increment, prm.get_bool("Tangent per step"));
 }
 
 void DemCellModel::set_parameters(int width, int distinct,
                                   const coupling::CellMaterialParameters& cell, int threads,
                                   double max_strain_increment, bool tangent_per_step) {
+  if (width < 3 || width > 1000 || distinct < 1 || distinct > 100000 || threads < 1 ||
+      !(max_strain_increment >= 0))
+    throw std::invalid_argument("DemCellModel::set_parameters: width " + std::to_string(width) +
+                                ", distinct " + std::to_string(distinct) + ", threads " +
+                                std::to_string(threads) + ", max strain increment " +
+                                std::to_string(max_strain_increment) + " out of range");
+  cell.check();
   tangent_per_step_ = tangent_per_step;
   width_ = width;
   distinct_ = distinct;
@@ -184,6 +194,8 @@ void DemCellModel::initialize(const std::vector<macro::Point<2>>& positions) {
     points_.emplace_back(cells_[cell_of_[q]], cell_);
   }
   responses_.assign(n, coupling::CellMaterialResponse{});
+  has_tangent_.assign(n, 0);
+  step_tangents_.assign(n, Eigen::Matrix4d::Zero());
 }
 
 void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::ConstitutiveOutputs& out) {
@@ -209,28 +221,35 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
       const auto& c = points_[q].committed_kinematics();
       const double increment = std::max((k.strain - c.strain).cwiseAbs().maxCoeff(),
                                         d * (k.curvature - c.curvature).cwiseAbs().maxCoeff());
-      if (increment > max_strain_increment_)
+      if (!(increment <= max_strain_increment_)) // a NaN too
         throw macro::ConstitutiveFailure(
             describe(q, "strain increment " + std::to_string(increment) +
                             " from the committed state exceeds Max strain increment " +
                             std::to_string(max_strain_increment_)));
     }
+  // Every point is evaluated, failed or not: what a point answers, and whether it keeps its
+  // tangent for the step (`Tangent per step`), depends on its own inputs alone, not on the
+  // order of the threads or on the other points of its rank.
   std::vector<std::string> why(n);
   std::vector<double> seconds(n, 0.0);
-  std::atomic<bool> failed{false};
-  const bool fresh = !(tangent_per_step_ && have_tangents_);
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads_)
   for (std::size_t q = 0; q < n; ++q) {
-    if (failed.load(std::memory_order_relaxed))
-      continue;
     const auto s0 = std::chrono::steady_clock::now();
+    const bool fresh = !(tangent_per_step_ && has_tangent_[q]);
     try {
       responses_[q] = points_[q].apply(kinematics_of(in, q), fresh);
       if (!fresh)
         responses_[q].tangent.topLeftCorner<4, 4>() = step_tangents_[q];
+      else if (tangent_per_step_) {
+        step_tangents_[q] = responses_[q].tangent.topLeftCorner<4, 4>();
+        has_tangent_[q] = 1;
+      }
     } catch (const std::exception& e) {
       why[q] = e.what();
-      failed.store(true, std::memory_order_relaxed);
+      responses_[q] = coupling::CellMaterialResponse{};
+    } catch (...) {
+      why[q] = "an unknown exception";
+      responses_[q] = coupling::CellMaterialResponse{};
     }
     seconds[q] = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
   }
@@ -241,34 +260,26 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
     if (why[q].empty())
       store_response(responses_[q].stress, responses_[q].couple_stress, responses_[q].tangent, q,
                      out);
-    statistics_.evaluations += seconds[q] > 0;
+    statistics_.evaluations += 1;
     statistics_.dem_steps += responses_[q].steps;
     statistics_.max_point_seconds = std::max(statistics_.max_point_seconds, seconds[q]);
   }
   statistics_.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   totals_.add(statistics_);
-  if (failure.empty() && fresh && tangent_per_step_) {
-    step_tangents_.resize(n);
-    for (std::size_t q = 0; q < n; ++q)
-      step_tangents_[q] = responses_[q].tangent.topLeftCorner<4, 4>();
-    have_tangents_ = true;
-  }
-  if (!failure.empty()) {
-    revert();
+  if (!failure.empty())
     throw macro::ConstitutiveFailure(failure);
-  }
 }
 
 void DemCellModel::commit() {
-  have_tangents_ = false;
+  std::fill(has_tangent_.begin(), has_tangent_.end(), 0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t q = 0; q < points_.size(); ++q)
     points_[q].commit();
 }
 
 void DemCellModel::revert() {
-  have_tangents_ = false;
+  std::fill(has_tangent_.begin(), has_tangent_.end(), 0);
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (std::size_t q = 0; q < points_.size(); ++q)
     points_[q].revert();

@@ -15,8 +15,9 @@
 ///   step only (the later ones reuse it: a modified Newton).
 /// - Points of a rank are evaluated in parallel with OpenMP (`Threads`). A blow-up, a drive
 ///   longer than `Max steps` or a strain increment above `Max strain increment` is a
-///   ConstitutiveFailure naming the point: the load step is cut back. commit() / revert() reach
-///   every cell.
+///   ConstitutiveFailure naming the point: the load step is cut back. Every point is evaluated
+///   even then, so that what each answers depends on its own inputs alone. commit() / revert()
+///   reach every cell.
 
 #include <cosmic/coupling/cell_material_point.h>
 #include <cosmic/fe2/microscale_model.h>
@@ -29,7 +30,8 @@ class DemCellModel : public MicroscaleModel {
 public:
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm) override;
-  /// The parameters directly (tests and tools).
+  /// The parameters directly (tests and tools); throws std::invalid_argument for values out
+  /// of range.
   void set_parameters(int width, int distinct, const coupling::CellMaterialParameters& cell,
                       int threads, double max_strain_increment = 0, bool tangent_per_step = false);
 
@@ -49,7 +51,7 @@ public:
   const RevStatistics& total_statistics() const override { return totals_; }
   const RevStatistics& last_statistics() const { return statistics_; }
   /// cell_dem_steps, cell_contacts, cell_area_change (det(I + gamma) - 1) and
-  /// cell_ellipticity (of the affine tangent) of each point's last evaluation.
+  /// cell_ellipticity (of the tangent it answered) of each point's last evaluation.
   std::vector<macro::PointField> diagnostics() const override;
   NotElliptic not_elliptic_points(const Eigen::Matrix4d& added) const override;
   std::string description() const override;
@@ -67,10 +69,10 @@ private:
   int width_ = 8, distinct_ = 8, threads_ = 1;
   double max_strain_increment_ = 0;
   double consolidation_tolerance_ = 0.01;
-  /// `Tangent per step`: the tangents of the first evaluation after a commit or revert serve
-  /// the later ones of the step (a modified Newton).
+  /// `Tangent per step`: a point's tangent from its first successful evaluation after a commit
+  /// or revert serves its later ones in the step (a modified Newton).
   bool tangent_per_step_ = false;
-  bool have_tangents_ = false;
+  std::vector<char> has_tangent_;
   std::vector<Eigen::Matrix4d> step_tangents_;
   coupling::CellMaterialParameters cell_;
   std::vector<micro::PeriodicCell> cells_;
