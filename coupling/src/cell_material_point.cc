@@ -120,7 +120,10 @@ long CellMaterialPoint::drive_steps(const CosseratKinematics& k) const {
   const Eigen::Matrix2d change = cell_F(k) * F0.inverse() - Eigen::Matrix2d::Identity();
   const double steps =
       std::ceil(change.cwiseAbs().maxCoeff() / (strain_rate_ * committed_.time_step()));
-  return std::max(params_.min_steps, static_cast<long>(std::min(steps, 9e18)));
+  // Past max_steps (or not a number) the drive is refused: any value above it will do.
+  if (!(steps <= static_cast<double>(params_.max_steps)))
+    return params_.max_steps + 1;
+  return std::max(params_.min_steps, static_cast<long>(steps));
 }
 
 Eigen::Matrix2d CellMaterialPoint::drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target,
@@ -148,7 +151,15 @@ Eigen::Matrix2d CellMaterialPoint::drive(micro::PeriodicCell& cell, const Eigen:
 }
 
 CellMaterialResponse CellMaterialPoint::apply(const CosseratKinematics& k, bool tangent) {
-  revert();
+  try {
+    return trial(k, tangent);
+  } catch (...) {
+    revert(); // the trial state is the committed one after a failure
+    throw;
+  }
+}
+
+CellMaterialResponse CellMaterialPoint::trial(const CosseratKinematics& k, bool tangent) {
   if (!k.strain.allFinite() || !k.curvature.allFinite() ||
       !((Eigen::Matrix2d::Identity() + k.strain).determinant() > 0))
     throw std::runtime_error("the cell cannot take a strain that is not finite or inverts it");

@@ -1,5 +1,6 @@
+#include "basis_grains.h"
+
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cosmic/fe2/dem_cell_model.h>
 #include <limits>
@@ -174,22 +175,18 @@ void DemCellModel::initialize(const std::vector<macro::Point<2>>& positions) {
   cells_.clear();
   for (auto& c : made)
     cells_.push_back(std::move(*c));
-  // Each point's cell: a hash of the nearest grain of the specimen.
-  const micro::Sample& s = *source_;
+  // Each point's cell: a hash of the nearest grain of the specimen (among all grains, as
+  // `dem rev` with `Basis grains = nearest` picks its basis grain).
   const std::size_t n = positions.size();
+  std::vector<micro::Vec2> x(n);
+  for (std::size_t q = 0; q < n; ++q)
+    x[q] = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
+  const std::vector<int> nearest = choose_basis_grains(*source_, x, 0.0, false, 0).grain;
   cell_of_.assign(n, 0);
   points_.clear();
   points_.reserve(n);
   for (std::size_t q = 0; q < n; ++q) {
-    const micro::Vec2 x = micro::Vec2(positions[q][0], positions[q][1]) + offset_;
-    int nearest = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (int g = 0; g < s.size(); ++g)
-      if (const double d = (s.position(g) - x).squaredNorm(); d < best) {
-        best = d;
-        nearest = g;
-      }
-    cell_of_[q] = static_cast<int>(micro::fnv1a64("grain " + std::to_string(nearest)) %
+    cell_of_[q] = static_cast<int>(micro::fnv1a64("grain " + std::to_string(nearest[q])) %
                                    static_cast<std::uint64_t>(distinct_));
     points_.emplace_back(cells_[cell_of_[q]], cell_);
   }

@@ -134,6 +134,8 @@ public:
   void load(std::istream& is);
 
 private:
+  /// apply() without its clean-up on failure.
+  CellMaterialResponse trial(const CosseratKinematics& k, bool tangent);
   /// Drives `cell` (the committed one, copied) to the deformation gradient `target` in n steps
   /// and relaxes it there: the answer's stress.
   Eigen::Matrix2d drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target, long n) const;
