@@ -254,6 +254,28 @@ void PeriodicCell::set_rotation_hold(bool hold) {
     remove_mean_spin();
 }
 
+void PeriodicCell::place(const std::vector<Vec2>& centres, const std::vector<double>& rotations) {
+  const int n = size();
+  need(static_cast<int>(centres.size()) == n && static_cast<int>(rotations.size()) == n,
+       "place: one centre and one rotation per grain");
+  const Eigen::Matrix2d h = periods(), h_inv = h.inverse();
+  for (int g = 0; g < n; ++g) {
+    need(std::isfinite(centres[g].x() + centres[g].y() + rotations[g]),
+         "place: a non-finite centre or rotation");
+    const Vec2 s = h_inv * centres[g];
+    const Vec2 w(std::floor(s.x()), std::floor(s.y()));
+    x_[g] = h * (s - w);
+    wraps_[g] += w;
+    wrapped_ += static_cast<std::int64_t>(std::abs(w.x()) + std::abs(w.y()));
+    theta_[g] = rotations[g];
+  }
+  std::fill(v_.begin(), v_.end(), Vec2::Zero());
+  std::fill(omega_.begin(), omega_.end(), 0.0);
+  if (pairs_stale())
+    build_pairs();
+  forces();
+}
+
 void PeriodicCell::stop() {
   std::fill(v_.begin(), v_.end(), Vec2::Zero());
   std::fill(omega_.begin(), omega_.end(), 0.0);

@@ -33,6 +33,9 @@ StaticEquilibrium::StaticEquilibrium(const StaticContacts& contacts,
   check(params_.regularization >= 0.0, "regularization must be >= 0");
   check(params_.max_overlap_ratio > 0.0, "max_overlap_ratio must be > 0");
   const auto& m = constraints.masters();
+  // A periodic cell's F (the last four dofs) is the drive: held, never a master.
+  check(m.empty() || m.back() < 3 * contacts.grains(),
+        "the constraints leave a periodic cell's deformation gradient free (hold it)");
   scale_.resize(static_cast<Eigen::Index>(m.size()));
   for (std::size_t k = 0; k < m.size(); ++k)
     scale_(static_cast<Eigen::Index>(k)) = m[k] % 3 == 2 ? 1.0 / length : 1.0;
@@ -67,12 +70,8 @@ void StaticEquilibrium::assemble(double regularization) {
   if (sparse_) {
     std::vector<Eigen::Triplet<double>> t;
     t.reserve(36 * state_.contacts.size());
-    for (const StaticContact& c : state_.contacts) {
-      const int base[2] = {3 * c.i, 3 * c.j};
-      for (int a = 0; a < 6; ++a)
-        for (int b = 0; b < 6; ++b)
-          t.emplace_back(base[a / 3] + a % 3, base[b / 3] + b % 3, -c.block(a, b)); // -dr/dq
-    }
+    for (const StaticContact& c : state_.contacts)
+      contacts_.scatter(c, [&](int r, int k, double v) { t.emplace_back(r, k, -v); }); // -dr/dq
     K_.resize(n, n);
     K_.setFromTriplets(t.begin(), t.end());
     Kr_sparse_ = scale_.asDiagonal() * (Z.transpose() * K_ * Z) * scale_.asDiagonal();
@@ -80,10 +79,14 @@ void StaticEquilibrium::assemble(double regularization) {
   } else {
     K_dense_.setZero(n, n);
     for (const StaticContact& c : state_.contacts) {
-      const int base[2] = {3 * c.i, 3 * c.j};
-      for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-          K_dense_.block<3, 3>(base[a], base[b]) -= c.block.block<3, 3>(3 * a, 3 * b); // -dr/dq
+      if (!contacts_.periodic() || (c.image.x() == 0 && c.image.y() == 0)) {
+        const int base[2] = {3 * c.i, 3 * c.j};
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            K_dense_.block<3, 3>(base[a], base[b]) -= c.block.block<3, 3>(3 * a, 3 * b);
+      } else {
+        contacts_.scatter(c, [&](int r, int k, double v) { K_dense_(r, k) -= v; }); // -dr/dq
+      }
     }
     const Eigen::MatrixXd KZ = K_dense_ * Z;
     Kr_ = scale_.asDiagonal() * (Z.transpose() * KZ) * scale_.asDiagonal();

@@ -14,6 +14,7 @@ add_executable(test_micro
   test_overlap_walls.cc
   test_overlap_derivatives.cc
   test_static_equilibrium.cc
+  test_periodic_static.cc
   test_atomic_file.cc
   test_checked_file.cc
   test_snapshot_io.cc

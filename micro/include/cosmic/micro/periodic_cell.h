@@ -31,8 +31,8 @@
 ///   torque on grain g is I_g times a common angular acceleration). The cell is then a Cosserat
 ///   material point in the frame that turns with its micro-rotation: a spin of the cell turns
 ///   its branches against grains that cannot follow on average, and the stress carries the
-///   reaction in its skew part, (T21 - T12) |det h| = the constraint's torque (docs/method.md
-///   section 2.7).
+///   reaction in its skew part: (T21 - T12) |det h| is the sum of the contacts' torques, which
+///   the constraint's torque balances at rest (docs/method.md section 2.7).
 /// Units: SI per unit thickness.
 
 #include <Eigen/Core>
@@ -125,6 +125,19 @@ public:
   double rotation(int g) const { return theta_[g]; }
   double mean_diameter() const;
   double mass(int g) const { return mass_[g]; }
+  double inertia(int g) const { return inertia_[g]; }
+  /// Grain g's vertices about its centroid in its body frame (counter-clockwise), its
+  /// equal-area radius and its bounding radius about the centroid [m].
+  const std::vector<Vec2>& body(int g) const { return body_[g]; }
+  double radius(int g) const { return radius_[g]; }
+  double bounding_radius(int g) const { return bound_[g]; }
+  /// The periods of the undeformed cell, h0 = diag(W, H) (columns).
+  const Eigen::Matrix2d& reference_periods() const { return h0_; }
+  /// Places the grains at `centres` and `rotations` (one per grain, the centres anywhere: they
+  /// are wrapped into the cell and their wraps counted), at rest, the cell's F kept, and
+  /// evaluates the forces there: the state a static solver found (static_contacts.h). Throws
+  /// std::invalid_argument for arrays of another size or a non-finite entry, BlowUp as step().
+  void place(const std::vector<Vec2>& centres, const std::vector<double>& rotations);
 
 private:
   void forces();           ///< contact forces, moments, stress and stiffness at the current state
