@@ -2,10 +2,13 @@
 // (cell_material_point.h, docs/method.md section 6.7).
 #include "cosmic/coupling/cell_material_point.h"
 
+#include "rev_evaluate.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cosmic/micro/binary_io.h>
 #include <cosmic/micro/packing.h>
+#include <cosmic/micro/static_equilibrium.h>
 #include <sstream>
 #include <stdexcept>
 
@@ -97,6 +100,8 @@ void CellMaterialParameters::check() const {
   need(averaged_fraction > 0 && averaged_fraction <= 1, "averaged_fraction must lie in (0, 1]");
   need(bending_modulus >= 0, "bending_modulus must be >= 0");
   need(tangent_strain > 0 && tangent_strain < 0.01, "tangent_strain must lie in (0, 0.01)");
+  need(static_tolerance > 0, "static_tolerance must be > 0");
+  need(static_iterations >= 1, "static_iterations must be >= 1");
 }
 
 CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
@@ -109,6 +114,118 @@ CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
   consolidated_F_ = Eigen::Matrix2d::Identity() + committed_.strain();
   strain_rate_ = rate_of(params_.inertial_number, committed_, committed_.parameters().density,
                          params_.pressure);
+  held_rotation_ = committed_.mean_rotation();
+  if (params_.solver == CellSolver::static_equilibrium) {
+    contacts_ = micro::StaticContacts(committed_);
+    // F (equations 0-3), grain 0's centre (4, 5: the cell's translation), the mean rotation
+    // weighted by the inertia (6: the hold).
+    const int n = committed_.size();
+    constraints_ = micro::DofConstraints(contacts_.dofs());
+    for (int c = 0; c < 4; ++c)
+      constraints_.fix(3 * n + c);
+    constraints_.fix(0);
+    constraints_.fix(1);
+    double total = 0;
+    for (int g = 0; g < n; ++g)
+      total += committed_.inertia(g);
+    std::vector<std::pair<int, double>> mean;
+    for (int g = 0; g < n; ++g)
+      mean.push_back({3 * g + 2, committed_.inertia(g) / total});
+    constraints_.add(mean);
+    constraints_.close();
+    // The consolidated cell at rest is near an equilibrium: the static answers count from it.
+    CellMaterialResponse r;
+    if (!equilibrate(committed_, r, false))
+      throw std::runtime_error("the consolidated periodic cell has no stable static equilibrium "
+                               "near it (Newton: " +
+                               std::to_string(r.newton_iterations) + " iterations)");
+    trial_ = committed_;
+  }
+}
+
+bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, CellMaterialResponse& r,
+                                    bool tangent) const {
+  const int n = cell.size();
+  Eigen::VectorXd q = contacts_.configuration(cell);
+  Eigen::VectorXd b(7);
+  b.head<4>() = q.tail<4>();
+  b(4) = q(0);
+  b(5) = q(1);
+  b(6) = held_rotation_;
+  micro::StaticSolverParameters sp;
+  sp.tolerance = params_.static_tolerance;
+  sp.max_iterations = params_.static_iterations;
+  sp.max_overlap_ratio = cell.parameters().max_overlap_ratio;
+  // The hold's mean rotation couples every rotation densely, the contacts sparsely: with the
+  // default's dense factorization 36 grains take 2.5 ms an evaluation and 80 grains 17 ms, with
+  // the sparse one 3.9 and 12 ms (bench_cell, docs/performance.md).
+  sp.dense_limit = 150;
+  micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(), sp);
+  const micro::StaticSolverReport rep = solver.solve(q, b);
+  r.newton_iterations += rep.iterations;
+  if (!rep.converged || !(rep.stable || solver.spectral_stability() > -detail::stability_round_off))
+    return false;
+  std::vector<Vec2> x(n);
+  std::vector<double> theta(n);
+  for (int g = 0; g < n; ++g) {
+    x[g] = Vec2(q(3 * g), q(3 * g + 1));
+    theta[g] = q(3 * g + 2);
+  }
+  cell.place(x, theta);
+  if (!tangent)
+    return true;
+  // The condensed tangent (docs/method.md section 6.7): at the equilibrium
+  // T = -r_F F^T / |det h|, and r_F's derivative along the equilibria is -dR/dF.
+  Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4), dq, dR;
+  db.topRows<4>().setIdentity();
+  solver.sensitivities(db, dq, dR);
+  const auto square = [](const auto& v) {
+    Eigen::Matrix2d m;
+    m << v(0), v(1), v(2), v(3);
+    return m;
+  };
+  const Eigen::Matrix2d F = square(q.tail<4>());
+  const Eigen::Matrix2d rF = square(solver.state().resultant.tail<4>());
+  const double area = std::abs((F * cell.reference_periods()).determinant());
+  const Eigen::Matrix2d T = -rF * F.transpose() / area;
+  const Eigen::Matrix2d FinvT = F.inverse().transpose(); // d ln det F / dF
+  Eigen::Matrix4d dTdF;
+  for (int c = 0; c < 4; ++c) {
+    Eigen::Matrix2d E = Eigen::Matrix2d::Zero();
+    E(c / 2, c % 2) = 1;
+    const Eigen::Matrix2d drF = -square(dR.block<4, 1>(3 * n, c));
+    const Eigen::Matrix2d dT =
+        -(drF * F.transpose() + rF * E.transpose()) / area - T * FinvT(c / 2, c % 2);
+    dTdF.col(c) << dT(0, 0), dT(0, 1), dT(1, 0), dT(1, 1);
+  }
+  // dF = dgamma F_c: dT/dgamma_ml = sum_j dT/dF_mj (F_c)_lj.
+  for (int m = 0; m < 2; ++m)
+    for (int l = 0; l < 2; ++l)
+      r.tangent.block<4, 1>(0, 2 * m + l) =
+          dTdF.col(2 * m) * consolidated_F_(l, 0) + dTdF.col(2 * m + 1) * consolidated_F_(l, 1);
+  return true;
+}
+
+Eigen::Matrix2d CellMaterialPoint::solve_static(micro::PeriodicCell& cell,
+                                                const CosseratKinematics& k, long n, bool tangent,
+                                                CellMaterialResponse& r) const {
+  // From the committed state mapped affinely onto the trial F.
+  const Eigen::Matrix2d F0 = Eigen::Matrix2d::Identity() + committed_.strain();
+  cell.deform_affinely(cell_F(k) * F0.inverse());
+  if (equilibrate(cell, r, tangent)) {
+    r.fallback = 0;
+    return cell.stress();
+  }
+  // The cell rearranges: the dynamic drive follows it, Newton settles its end.
+  cell = committed_;
+  const Eigen::Matrix2d dynamic = drive(cell, cell_F(k), n);
+  r.steps += n + params_.relaxation_steps;
+  if (equilibrate(cell, r, tangent)) {
+    r.fallback = 1;
+    return cell.stress();
+  }
+  r.fallback = 2;
+  return dynamic;
 }
 
 Eigen::Matrix2d CellMaterialPoint::cell_F(const CosseratKinematics& k) const {
@@ -172,12 +289,18 @@ CellMaterialResponse CellMaterialPoint::trial(const CosseratKinematics& k, bool 
   }
   micro::PeriodicCell cell = committed_;
   CellMaterialResponse r;
-  r.stress = drive(cell, cell_F(k), n);
-  r.steps = n + params_.relaxation_steps;
+  if (params_.solver == CellSolver::static_equilibrium) {
+    r.stress = solve_static(cell, k, n, tangent, r);
+  } else {
+    r.stress = drive(cell, cell_F(k), n);
+    r.steps = n + params_.relaxation_steps;
+  }
   r.couple_stress = params_.bending_modulus * k.curvature;
   r.tangent.bottomRightCorner<2, 2>() = params_.bending_modulus * Eigen::Matrix2d::Identity();
   if (!tangent) {
     r.tangent.topLeftCorner<4, 4>().setConstant(std::numeric_limits<double>::quiet_NaN());
+  } else if (params_.solver == CellSolver::static_equilibrium && r.fallback < 2) {
+    // The condensed tangent, set by equilibrate().
   } else if (params_.tangent == CellTangent::affine) {
     // The cell's tangent is to an increment dH of the current state, dF = dH F; here
     // dF = dgamma F_c, so dH = dgamma (I + gamma)^-1: dT/dgamma_kl = sum_m C(ij, km) M_lm.

@@ -32,6 +32,7 @@ StaticEquilibrium::StaticEquilibrium(const StaticContacts& contacts,
   check(params_.max_halvings >= 0, "max_halvings must be >= 0");
   check(params_.regularization >= 0.0, "regularization must be >= 0");
   check(params_.max_overlap_ratio > 0.0, "max_overlap_ratio must be > 0");
+  check(params_.dense_limit >= 0, "dense_limit must be >= 0");
   const auto& m = constraints.masters();
   // A periodic cell's F (the last four dofs) is the drive: held, never a master.
   check(m.empty() || m.back() < 3 * contacts.grains(),
@@ -39,7 +40,7 @@ StaticEquilibrium::StaticEquilibrium(const StaticContacts& contacts,
   scale_.resize(static_cast<Eigen::Index>(m.size()));
   for (std::size_t k = 0; k < m.size(); ++k)
     scale_(static_cast<Eigen::Index>(k)) = m[k] % 3 == 2 ? 1.0 / length : 1.0;
-  sparse_ = static_cast<int>(m.size()) > dense_limit;
+  sparse_ = static_cast<int>(m.size()) > params_.dense_limit;
 }
 
 double StaticEquilibrium::measure(const Eigen::VectorXd& rz) const {

@@ -10,6 +10,7 @@ add_executable(test_coupling
   test_rev_steady_flow.cc
   test_rev_dem_flow.cc
   test_cell_material_point.cc
+  test_cell_static.cc
   test_ellipticity.cc
   test_rev_ellipticity.cc
 )

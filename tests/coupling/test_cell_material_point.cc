@@ -30,9 +30,11 @@ const micro::PeriodicCell& consolidated() {
   return cell;
 }
 
+/// The dynamic drive (the static solver's tests are test_cell_static.cc).
 CellMaterialParameters parameters() {
   CellMaterialParameters p;
   p.pressure = micro::BiaxialParameters().pressure;
+  p.solver = coupling::CellSolver::dynamic;
   return p;
 }
 

@@ -13,6 +13,13 @@ namespace {
 
 constexpr const char* section = "Material model/Dem cell/";
 
+/// A default value as an entry's text, without std::to_string's six fixed decimals.
+std::string text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 void check(bool ok, const std::string& entry, const std::string& what) {
   if (!ok)
     throw std::invalid_argument(std::string("input entry '") + section + entry + "': " + what);
@@ -29,7 +36,18 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Distinct cells", "8", P::Integer(),
                     "Tessellations consolidated for the points, >= 1; each point takes one by a "
                     "hash of the specimen grain nearest to it.");
-  prm.declare_entry("Inertial number", std::to_string(d.inertial_number), P::Double(),
+  prm.declare_entry("Solver", "static", P::Selection("static|dynamic"),
+                    "How a cell answers its trial strain: static (Newton to the static "
+                    "equilibrium from the committed state mapped affinely, its tangent the "
+                    "condensed one; where the cell rearranges, the dynamic drive and Newton from "
+                    "its end) | dynamic (the drive as a DEM at the inertial number and the "
+                    "relaxation; its tangent as `Tangent` says). docs/fe2.md.");
+  prm.declare_entry("Static tolerance", text(d.static_tolerance), P::Double(),
+                    "Static solver: the largest force on a grain over the mean contact force at "
+                    "which a cell is in equilibrium, > 0.");
+  prm.declare_entry("Static iterations", std::to_string(d.static_iterations), P::Integer(),
+                    "Static solver: Newton iterations per attempt, >= 1.");
+  prm.declare_entry("Inertial number", text(d.inertial_number), P::Double(),
                     "The rate of a cell's drive to its trial strain: the largest strain rate "
                     "times d sqrt(rho / p), > 0 (quasi-static below about 1e-2; docs/fe2.md).");
   prm.declare_entry("Min steps", std::to_string(d.min_steps), P::Integer(),
@@ -40,15 +58,17 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Relaxation steps", std::to_string(d.relaxation_steps), P::Integer(),
                     "Steps a cell is held at its trial strain after the drive, >= 0 (an 8-wide "
                     "cell is crossed by the contact law's elastic wave in about 110 steps).");
-  prm.declare_entry("Averaged fraction", std::to_string(d.averaged_fraction), P::Double(),
+  prm.declare_entry("Averaged fraction", text(d.averaged_fraction), P::Double(),
                     "The stress answered is the mean over this last fraction of the relaxation's "
                     "steps (of the drive's without relaxation), in (0, 1].");
-  prm.declare_entry("Bending modulus", std::to_string(d.bending_modulus), P::Double(),
+  prm.declare_entry("Bending modulus", text(d.bending_modulus), P::Double(),
                     "B [N] of m = B kappa: a periodic cell carries no curvature (the default is "
                     "the bending modulus of the specimen's REV_5 at rest, docs/homogenization.md), "
                     ">= 0.");
   prm.declare_entry("Tangent", "finite differences", P::Selection("finite differences|affine"),
-                    "dT/dgamma of a cell: finite differences (of its answer itself, four more "
+                    "dT/dgamma of a cell answered by its dynamics (Solver = dynamic, or a static "
+                    "cell whose equilibrium Newton cannot find): finite differences (of its answer "
+                    "itself, four more "
                     "drives: Newton converges as on an exact tangent) | affine (the contacts' "
                     "Voigt bound, free, the FE2-DEM peers' choice: ten times too stiff against a "
                     "spin of the cell, so that Newton converges linearly; docs/fe2.md).");
@@ -56,7 +76,7 @@ void DemCellModel::declare_parameters(dealii::ParameterHandler& prm) {
                     "The cells' tangents of the first evaluation of a load step serve its later "
                     "Newton iterations (a modified Newton: each iteration then costs one drive "
                     "per cell instead of five with finite differences).");
-  prm.declare_entry("Tangent strain", std::to_string(d.tangent_strain), P::Double(),
+  prm.declare_entry("Tangent strain", text(d.tangent_strain), P::Double(),
                     "The strain step h of the finite differences, in (0, 0.01).");
   prm.declare_entry("Consolidation tolerance", "0.01", P::Double(),
                     "The cells are consolidated until their mean normal stresses over 500 steps "
@@ -90,6 +110,13 @@ void DemCellModel::parse_parameters(dealii::ParameterHandler& prm) {
         "must be in (0, 1]");
   c.tangent = prm.get("Tangent") == "affine" ? coupling::CellTangent::affine
                                              : coupling::CellTangent::finite_differences;
+  c.solver = prm.get("Solver") == "dynamic" ? coupling::CellSolver::dynamic
+                                            : coupling::CellSolver::static_equilibrium;
+  c.static_tolerance = prm.get_double("Static tolerance");
+  check(c.static_tolerance > 0, "Static tolerance", "must be > 0");
+  c.static_iterations = static_cast<int>(prm.get_integer("Static iterations"));
+  check(c.static_iterations >= 1 && c.static_iterations <= 10000, "Static iterations",
+        "must be in [1, 10000]");
   c.tangent_strain = prm.get_double("Tangent strain");
   check(c.tangent_strain > 0 && c.tangent_strain < 0.01, "Tangent strain", "must be in (0, 0.01)");
   c.bending_modulus = prm.get_double("Bending modulus");
@@ -259,6 +286,8 @@ void DemCellModel::evaluate(const macro::ConstitutiveInputs& in, macro::Constitu
                      out);
     statistics_.evaluations += 1;
     statistics_.dem_steps += responses_[q].steps;
+    statistics_.newton_iterations += responses_[q].newton_iterations;
+    statistics_.fallbacks += responses_[q].fallback > 0;
     statistics_.max_point_seconds = std::max(statistics_.max_point_seconds, seconds[q]);
   }
   statistics_.seconds =
@@ -283,15 +312,16 @@ void DemCellModel::revert() {
 }
 
 std::vector<macro::PointField> DemCellModel::diagnostics() const {
-  std::vector<macro::PointField> f = {{"cell_dem_steps", {}},
-                                      {"cell_contacts", {}},
-                                      {"cell_area_change", {}},
-                                      {"cell_ellipticity", {}}};
+  std::vector<macro::PointField> f = {{"cell_dem_steps", {}},         {"cell_contacts", {}},
+                                      {"cell_area_change", {}},       {"cell_ellipticity", {}},
+                                      {"cell_newton_iterations", {}}, {"cell_fallback", {}}};
   for (const auto& r : responses_) {
     f[0].values.push_back(static_cast<double>(r.steps));
     f[1].values.push_back(r.contacts);
     f[2].values.push_back(r.area_change);
     f[3].values.push_back(ellipticity_indicator(r.tangent.topLeftCorner<4, 4>()));
+    f[4].values.push_back(r.newton_iterations);
+    f[5].values.push_back(r.fallback);
   }
   return f;
 }

@@ -19,7 +19,13 @@
 ///   mean over their last `averaged_fraction` (of the drive's steps without relaxation). The
 ///   trial state is the cell at the end; commit() keeps it, revert() drops it.
 ///   The answer depends only on the committed state and the trial kinematics.
-/// - Tangent: by default forward differences of the answer itself (the same drive to
+/// - Static solver (CellSolver::static_equilibrium, the default): instead of the drive, Newton
+///   to the static equilibrium at the trial F from the committed state mapped affinely
+///   (micro::StaticEquilibrium over the cell's images; F, grain 0's centre and the grains' mean
+///   rotation held), the answer its Love–Weber stress, which is the limit of the drive's
+///   relaxation, and the tangent the condensed one. Where Newton finds no stable equilibrium
+///   there (the cell rearranges), the drive, and Newton from its end.
+/// - Tangent of the drive: by default forward differences of the answer itself (the same drive to
 ///   gamma + h E_kl from the committed state: the map is smooth at h = 1e-5, docs/fe2.md), or
 ///   the affine (Voigt) contact tangent of the cell at the end of the drive
 ///   (PeriodicCell::affine_tangent), the FE²–DEM peers' choice, which is ten times too stiff
@@ -29,7 +35,9 @@
 #include <Eigen/Core>
 #include <cosmic/coupling/rev_material_point.h>
 #include <cosmic/micro/biaxial.h>
+#include <cosmic/micro/dof_constraints.h>
 #include <cosmic/micro/periodic_cell.h>
+#include <cosmic/micro/static_contacts.h>
 #include <cosmic/micro/stress_servo.h>
 #include <cstdint>
 #include <istream>
@@ -67,6 +75,18 @@ struct CellConsolidation {
 /// naming the miss if it is not consolidated within max_steps.
 std::int64_t consolidate_cell(micro::PeriodicCell& cell, const CellConsolidation& control);
 
+/// How a cell finds its answer at the trial strain.
+enum class CellSolver {
+  /// The drive as a DEM at the inertial number, then the relaxation (the file comment).
+  dynamic,
+  /// Newton to the static equilibrium at the trial F (micro::StaticEquilibrium over the cell's
+  /// images, F and the mean rotation held), from the committed state mapped affinely; its
+  /// tangent the condensed one (exact for the equilibrium's branch). Where Newton does not
+  /// reach a stable equilibrium (the cell rearranges), the dynamic drive, and Newton from its
+  /// end; where that fails too, the dynamic answer with the `tangent` chosen.
+  static_equilibrium,
+};
+
 /// The tangent dT/dγ a cell answers with.
 enum class CellTangent {
   /// PeriodicCell::affine_tangent at the end of the drive: free, the FE²–DEM peers' choice,
@@ -92,6 +112,11 @@ struct CellMaterialParameters {
   double bending_modulus = 8.0; ///< B of m = B kappa [N]
   CellTangent tangent = CellTangent::finite_differences;
   double tangent_strain = 1e-5; ///< h of the finite differences, in (0, 0.01)
+  CellSolver solver = CellSolver::static_equilibrium;
+  /// Static solver: its forces' tolerance (relative to the mean contact force, > 0) and
+  /// Newton iterations (>= 1).
+  double static_tolerance = 1e-8;
+  int static_iterations = 25;
   /// Throws std::invalid_argument naming the offending field.
   void check() const;
 };
@@ -102,9 +127,13 @@ struct CellMaterialResponse {
   Vec2 couple_stress{0, 0};                         ///< <m> [N/m]
   /// d(T11, T12, T21, T22, m1, m2) / d(gamma11, gamma12, gamma21, gamma22, kappa1, kappa2).
   Eigen::Matrix<double, 6, 6> tangent = Eigen::Matrix<double, 6, 6>::Zero();
-  std::int64_t steps = 0; ///< DEM steps of the drive and the relaxation
-  int contacts = 0;       ///< at its end
-  double area_change = 0; ///< det(I + gamma) - 1 of the trial state
+  std::int64_t steps = 0;    ///< DEM steps of the drive and the relaxation
+  int contacts = 0;          ///< at its end
+  double area_change = 0;    ///< det(I + gamma) - 1 of the trial state
+  int newton_iterations = 0; ///< of the static solver (both attempts)
+  /// Static solver: 0 its equilibrium from the affine predictor, 1 from the dynamic drive's end,
+  /// 2 neither (the dynamic answer).
+  int fallback = 0;
 };
 
 class CellMaterialPoint {
@@ -136,6 +165,13 @@ public:
 private:
   /// apply() without its clean-up on failure.
   CellMaterialResponse trial(const CosseratKinematics& k, bool tangent);
+  /// Newton to the equilibrium of `cell` at its F, the centre of grain 0 and the mean rotation
+  /// held; true if it converged to a stable state, which `cell` then holds (placed). With
+  /// `tangent`, dT/dgamma of that equilibrium into r.tangent.
+  bool equilibrate(micro::PeriodicCell& cell, CellMaterialResponse& r, bool tangent) const;
+  /// The static path of trial().
+  Eigen::Matrix2d solve_static(micro::PeriodicCell& cell, const CosseratKinematics& k, long n,
+                               bool tangent, CellMaterialResponse& r) const;
   /// Drives `cell` (the committed one, copied) to the deformation gradient `target` in n steps
   /// and relaxes it there: the answer's stress.
   Eigen::Matrix2d drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target, long n) const;
@@ -145,6 +181,9 @@ private:
   Eigen::Matrix2d consolidated_F_ = Eigen::Matrix2d::Identity();
   double strain_rate_ = 0; ///< the drive's largest strain rate [1/s]
   micro::PeriodicCell committed_, trial_;
+  micro::StaticContacts contacts_;    ///< static solver: the cell's grains (with F)
+  micro::DofConstraints constraints_; ///< F, grain 0's centre, the mean rotation
+  double held_rotation_ = 0;          ///< the mean rotation the hold keeps
   CosseratKinematics committed_kinematics_, trial_kinematics_;
 };
 

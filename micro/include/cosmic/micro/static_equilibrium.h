@@ -41,6 +41,9 @@ struct StaticSolverParameters {
   /// Refuse (not converged) a state whose largest overlap exceeds this fraction of the smaller
   /// grain's area, as Sample's blow-up check does.
   double max_overlap_ratio = 0.2;
+  /// The reduced stiffness is held and factorized densely up to this many masters, sparsely
+  /// above, >= 0.
+  int dense_limit = 240;
 };
 
 struct StaticSolverReport {
@@ -143,8 +146,8 @@ private:
   StaticContactState state_;
   Eigen::SparseMatrix<double> K_; ///< K = -dr/dq when sparse_
   Eigen::MatrixXd K_dense_;       ///< the same otherwise
-  /// The scaled reduced stiffness S Z^T K Z S + mu I: dense up to dense_limit masters, else sparse.
-  static constexpr int dense_limit = 240;
+  /// The scaled reduced stiffness S Z^T K Z S + mu I: dense up to the parameters' dense_limit
+  /// masters, else sparse.
   bool sparse_ = false;
   Eigen::MatrixXd Kr_;
   Eigen::SparseMatrix<double> Kr_sparse_;
