@@ -6,4 +6,4 @@ target_link_libraries(bench_dem PRIVATE cosmic::micro benchmark::benchmark cosmi
 add_executable(bench_rev bench_rev.cc)
 target_link_libraries(bench_rev PRIVATE cosmic::coupling benchmark::benchmark cosmic::warnings)
 add_executable(bench_cell bench_cell.cc)
-target_link_libraries(bench_cell PRIVATE cosmic::coupling benchmark::benchmark cosmic::warnings)
+target_link_libraries(bench_cell PRIVATE cosmic::coupling cosmic::app_cli benchmark::benchmark cosmic::warnings)

@@ -3,10 +3,13 @@
 // committed on the biaxial path at gamma22 = -0.5 % (gamma11 = +0.25 %), asked a further load
 // step of gamma22 = -5e-4: the answer and its tangent, as FE2 asks it in a load step's first
 // Newton iteration.
-//   bench_cell [--benchmark_filter=...]
+//   OMP_NUM_THREADS=1 bench_cell [--benchmark_filter=...]
+// (Eigen's products use OpenMP: one thread, as under fe2_biaxial's points loop.)
 // Arguments: the solver (0 dynamic with the finite-difference tangent, 1 dynamic without a
 // tangent, 2 static with the condensed tangent) and the cell's width in grains (6: 36 grains,
 // 8: 80 grains).
+#include "allocator.h"
+
 #include <benchmark/benchmark.h>
 #include <cosmic/coupling/cell_material_point.h>
 #include <map>
@@ -65,4 +68,12 @@ BENCHMARK(BM_CellEvaluation)
     ->ArgNames({"solver", "width"})
     ->Unit(benchmark::kMillisecond);
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  cosmic::apps::keep_freed_memory(); // as fe2_biaxial
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv))
+    return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -19,6 +19,7 @@
 // parameters.prm (as used) and checkpoint.bin (fe2_checkpoint.h; every Output/Checkpoint
 // interval, at a stop and at the end), from which --restart continues on any rank count.
 #include "../dem/biaxial_parameters.h"
+#include "allocator.h"
 #include "cosmic/macro/biaxial_scenario.h"
 #include "cosmic/macro/constitutive_model.h"
 #include "cosmic/macro/cosserat_problem.h"
@@ -377,5 +378,6 @@ int run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+  apps::keep_freed_memory();
   return apps::mpi_main("fe2_biaxial", argc, argv, run);
 }

@@ -16,7 +16,7 @@ namespace cosmic::coupling {
 
 namespace {
 constexpr char magic[9] = "COSMCMP1";
-constexpr std::uint32_t version = 1;
+constexpr std::uint32_t version = 2; // 2: the static solver's predictor
 
 void need(bool ok, const std::string& what) {
   if (!ok)
@@ -134,51 +134,25 @@ CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
     constraints_.add(mean);
     constraints_.close();
     // The consolidated cell at rest is near an equilibrium: the static answers count from it.
+    // (Where Newton finds none, the committed state stays the consolidated one, without a
+    // predictor: the first evaluation starts from its affine map.)
     CellMaterialResponse r;
-    if (!equilibrate(committed_, r, false))
-      throw std::runtime_error("the consolidated periodic cell has no stable static equilibrium "
-                               "near it (Newton: " +
-                               std::to_string(r.newton_iterations) + " iterations)");
+    if (!equilibrate(committed_, Eigen::VectorXd(), r, false, committed_dq_))
+      committed_dq_.resize(0, 0);
     trial_ = committed_;
+    trial_dq_ = committed_dq_;
   }
 }
 
-bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, CellMaterialResponse& r,
-                                    bool tangent) const {
+void CellMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver,
+                                          const Eigen::VectorXd& q, const micro::PeriodicCell& cell,
+                                          CellMaterialResponse& r) const {
   const int n = cell.size();
-  Eigen::VectorXd q = contacts_.configuration(cell);
-  Eigen::VectorXd b(7);
-  b.head<4>() = q.tail<4>();
-  b(4) = q(0);
-  b(5) = q(1);
-  b(6) = held_rotation_;
-  micro::StaticSolverParameters sp;
-  sp.tolerance = params_.static_tolerance;
-  sp.max_iterations = params_.static_iterations;
-  sp.max_overlap_ratio = cell.parameters().max_overlap_ratio;
-  // The hold's mean rotation couples every rotation densely, the contacts sparsely: with the
-  // default's dense factorization 36 grains take 2.5 ms an evaluation and 80 grains 17 ms, with
-  // the sparse one 3.9 and 12 ms (bench_cell, docs/performance.md).
-  sp.dense_limit = 150;
-  micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(), sp);
-  const micro::StaticSolverReport rep = solver.solve(q, b);
-  r.newton_iterations += rep.iterations;
-  if (!rep.converged || !(rep.stable || solver.spectral_stability() > -detail::stability_round_off))
-    return false;
-  std::vector<Vec2> x(n);
-  std::vector<double> theta(n);
-  for (int g = 0; g < n; ++g) {
-    x[g] = Vec2(q(3 * g), q(3 * g + 1));
-    theta[g] = q(3 * g + 2);
-  }
-  cell.place(x, theta);
-  if (!tangent)
-    return true;
-  // The condensed tangent (docs/method.md section 6.7): at the equilibrium
-  // T = -r_F F^T / |det h|, and r_F's derivative along the equilibria is -dR/dF.
   Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4), dq, dR;
   db.topRows<4>().setIdentity();
   solver.sensitivities(db, dq, dR);
+  // The condensed tangent (docs/method.md section 6.7): at an equilibrium
+  // T = -r_F F^T / |det h|, and r_F's derivative along the equilibria is -dR/dF.
   const auto square = [](const auto& v) {
     Eigen::Matrix2d m;
     m << v(0), v(1), v(2), v(3);
@@ -203,29 +177,140 @@ bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, CellMaterialRespo
     for (int l = 0; l < 2; ++l)
       r.tangent.block<4, 1>(0, 2 * m + l) =
           dTdF.col(2 * m) * consolidated_F_(l, 0) + dTdF.col(2 * m + 1) * consolidated_F_(l, 1);
+}
+
+micro::StaticSolverParameters
+CellMaterialPoint::solver_parameters(const micro::PeriodicCell& cell) const {
+  micro::StaticSolverParameters sp;
+  sp.tolerance = params_.static_tolerance;
+  sp.max_iterations = params_.static_iterations;
+  sp.max_overlap_ratio = cell.parameters().max_overlap_ratio;
+  // The hold's mean rotation couples every rotation densely, the contacts sparsely. An
+  // evaluation of 80 grains took 3.3 ms with the dense factorization and 5.6 ms with the
+  // sparse one (bench_cell, docs/performance.md): dense up to 130 grains.
+  sp.dense_limit = 400;
+  return sp;
+}
+
+bool CellMaterialPoint::linearized_tangent(const micro::PeriodicCell& cell,
+                                           CellMaterialResponse& r) const {
+  Eigen::VectorXd q = contacts_.configuration(cell);
+  Eigen::VectorXd b(7);
+  b.head<4>() = q.tail<4>();
+  b(4) = q(0);
+  b(5) = q(1);
+  b(6) = held_rotation_;
+  micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(),
+                                  solver_parameters(cell));
+  const micro::StaticSolverReport rep = solver.linearize(q, b);
+  if (!(rep.min_pivot_ratio != 0 || rep.stable))
+    return false;
+  condensed_tangent(solver, q, cell, r);
+  return r.tangent.topLeftCorner<4, 4>().allFinite();
+}
+
+bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, const Eigen::VectorXd& start,
+                                    CellMaterialResponse& r, bool tangent,
+                                    Eigen::MatrixXd& dq) const {
+  const int n = cell.size();
+  Eigen::VectorXd q = start.size() > 0 ? start : contacts_.configuration(cell);
+  Eigen::VectorXd b(7);
+  b.head<4>() = q.tail<4>();
+  b(4) = q(0);
+  b(5) = q(1);
+  b(6) = held_rotation_;
+  micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(),
+                                  solver_parameters(cell));
+  const micro::StaticSolverReport rep = solver.solve(q, b);
+  r.newton_iterations += rep.iterations;
+  if (!rep.converged || !(rep.stable || solver.spectral_stability() > -detail::stability_round_off))
+    return false;
+  std::vector<Vec2> x(n);
+  std::vector<double> theta(n);
+  for (int g = 0; g < n; ++g) {
+    x[g] = Vec2(q(3 * g), q(3 * g + 1));
+    theta[g] = q(3 * g + 2);
+  }
+  micro::PeriodicCell placed = cell;
+  try {
+    placed.place(x, theta);
+  } catch (const std::exception&) {
+    return false; // (a blow-up or a cell too thin: the dynamics decide)
+  }
+  // The equilibria's derivative, dq/dF (the next solve's predictor) and dR/dF.
+  Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4), dR;
+  db.topRows<4>().setIdentity();
+  solver.sensitivities(db, dq, dR);
+  // place() wraps a centre x into the cell as x - F h0 w (w integer, as it computes it): the
+  // derivative of the wrapped centre is dx/dF_ab - e_a (h0 w)_b.
+  const Eigen::Matrix2d h = placed.periods(), h_inv = h.inverse();
+  for (int g = 0; g < n; ++g) {
+    const Vec2 f = h_inv * x[g];
+    const Vec2 w(std::floor(f.x()), std::floor(f.y()));
+    if (w.x() == 0 && w.y() == 0)
+      continue;
+    const Vec2 shift = placed.reference_periods() * w;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        dq(3 * g + a, 2 * a + b) -= shift(b);
+  }
+  cell = std::move(placed);
+  if (!tangent)
+    return true;
+  condensed_tangent(solver, q, cell, r);
   return true;
 }
 
 Eigen::Matrix2d CellMaterialPoint::solve_static(micro::PeriodicCell& cell,
                                                 const CosseratKinematics& k, long n, bool tangent,
-                                                CellMaterialResponse& r) const {
-  // From the committed state mapped affinely onto the trial F.
-  const Eigen::Matrix2d F0 = Eigen::Matrix2d::Identity() + committed_.strain();
-  cell.deform_affinely(cell_F(k) * F0.inverse());
-  if (equilibrate(cell, r, tangent)) {
+                                                CellMaterialResponse& r,
+                                                Eigen::MatrixXd& dq) const {
+  // The cell at the trial F; Newton from the committed equilibrium moved along its derivative,
+  // q_c + dq/dF (F - F_c), and failing that from the committed state mapped affinely.
+  const Eigen::Matrix2d F0 = Eigen::Matrix2d::Identity() + committed_.strain(), F = cell_F(k);
+  bool mapped = true;
+  try {
+    cell.deform_affinely(F * F0.inverse());
+  } catch (const std::exception&) {
+    mapped = false; // its affine map overlaps too far, or is too thin: the dynamics decide
+  }
+  if (mapped && committed_dq_.size() > 0) {
+    const Eigen::Vector4d dF(F(0, 0) - F0(0, 0), F(0, 1) - F0(0, 1), F(1, 0) - F0(1, 0),
+                             F(1, 1) - F0(1, 1));
+    Eigen::VectorXd q = contacts_.configuration(committed_) + committed_dq_ * dF;
+    q.tail<4>() << F(0, 0), F(0, 1), F(1, 0), F(1, 1);
+    if (equilibrate(cell, q, r, tangent, dq)) {
+      r.fallback = 0;
+      return cell.stress();
+    }
+  }
+  if (mapped && equilibrate(cell, Eigen::VectorXd(), r, tangent, dq)) {
     r.fallback = 0;
     return cell.stress();
   }
   // The cell rearranges: the dynamic drive follows it, Newton settles its end.
+  refuse_long_drive(n);
   cell = committed_;
-  const Eigen::Matrix2d dynamic = drive(cell, cell_F(k), n);
+  const Eigen::Matrix2d dynamic = drive(cell, F, n);
   r.steps += n + params_.relaxation_steps;
-  if (equilibrate(cell, r, tangent)) {
+  if (equilibrate(cell, Eigen::VectorXd(), r, tangent, dq)) {
     r.fallback = 1;
     return cell.stress();
   }
-  r.fallback = 2;
+  // Neither: the drive's answer, and the condensed tangent of its end without equilibrium
+  // (one factorization instead of the drive's finite differences).
+  r.fallback = !tangent || linearized_tangent(cell, r) ? 2 : 3;
+  dq.resize(0, 0);
   return dynamic;
+}
+
+void CellMaterialPoint::refuse_long_drive(long n) const {
+  if (n > params_.max_steps) {
+    std::ostringstream m;
+    m << "the cell's drive to the trial strain needs " << n << " DEM steps (at most "
+      << params_.max_steps << ")";
+    throw std::runtime_error(m.str());
+  }
 }
 
 Eigen::Matrix2d CellMaterialPoint::cell_F(const CosseratKinematics& k) const {
@@ -281,16 +366,13 @@ CellMaterialResponse CellMaterialPoint::trial(const CosseratKinematics& k, bool 
       !((Eigen::Matrix2d::Identity() + k.strain).determinant() > 0))
     throw std::runtime_error("the cell cannot take a strain that is not finite or inverts it");
   const long n = drive_steps(k);
-  if (n > params_.max_steps) {
-    std::ostringstream m;
-    m << "the cell's drive to the trial strain needs " << n << " DEM steps (at most "
-      << params_.max_steps << ")";
-    throw std::runtime_error(m.str());
-  }
+  if (params_.solver == CellSolver::dynamic)
+    refuse_long_drive(n);
   micro::PeriodicCell cell = committed_;
   CellMaterialResponse r;
+  Eigen::MatrixXd dq;
   if (params_.solver == CellSolver::static_equilibrium) {
-    r.stress = solve_static(cell, k, n, tangent, r);
+    r.stress = solve_static(cell, k, n, tangent, r, dq);
   } else {
     r.stress = drive(cell, cell_F(k), n);
     r.steps = n + params_.relaxation_steps;
@@ -299,8 +381,8 @@ CellMaterialResponse CellMaterialPoint::trial(const CosseratKinematics& k, bool 
   r.tangent.bottomRightCorner<2, 2>() = params_.bending_modulus * Eigen::Matrix2d::Identity();
   if (!tangent) {
     r.tangent.topLeftCorner<4, 4>().setConstant(std::numeric_limits<double>::quiet_NaN());
-  } else if (params_.solver == CellSolver::static_equilibrium && r.fallback < 2) {
-    // The condensed tangent, set by equilibrate().
+  } else if (params_.solver == CellSolver::static_equilibrium && r.fallback < 3) {
+    // The condensed tangent, set by equilibrate() or linearized_tangent().
   } else if (params_.tangent == CellTangent::affine) {
     // The cell's tangent is to an increment dH of the current state, dF = dH F; here
     // dF = dgamma F_c, so dH = dgamma (I + gamma)^-1: dT/dgamma_kl = sum_m C(ij, km) M_lm.
@@ -330,17 +412,20 @@ CellMaterialResponse CellMaterialPoint::trial(const CosseratKinematics& k, bool 
   r.contacts = cell.contacts();
   r.area_change = (Eigen::Matrix2d::Identity() + k.strain).determinant() - 1;
   trial_ = std::move(cell);
+  trial_dq_ = std::move(dq);
   trial_kinematics_ = k;
   return r;
 }
 
 void CellMaterialPoint::commit() {
   committed_ = trial_;
+  committed_dq_ = trial_dq_;
   committed_kinematics_ = trial_kinematics_;
 }
 
 void CellMaterialPoint::revert() {
   trial_ = committed_;
+  trial_dq_ = committed_dq_;
   trial_kinematics_ = committed_kinematics_;
 }
 
@@ -349,6 +434,9 @@ void CellMaterialPoint::save(std::ostream& os) const {
   micro::binary::put(os, committed_kinematics_.strain);
   micro::binary::put(os, committed_kinematics_.curvature);
   committed_.save(os);
+  // The static solver's predictor, so that a restarted point answers as the original.
+  std::vector<double> dq(committed_dq_.data(), committed_dq_.data() + committed_dq_.size());
+  micro::binary::put(os, dq);
 }
 
 void CellMaterialPoint::load(std::istream& is) {
@@ -358,7 +446,16 @@ void CellMaterialPoint::load(std::istream& is) {
   micro::binary::get(is, k.curvature, "cell point curvature");
   micro::PeriodicCell c = committed_;
   c.load(is);
+  std::vector<double> dq;
+  micro::binary::get(is, dq, "cell point predictor");
+  const std::size_t columns = 4, rows = dq.size() / columns;
+  if (dq.size() % columns != 0 || (rows != 0 && rows != static_cast<std::size_t>(contacts_.dofs())))
+    throw std::runtime_error("cell material point state: a predictor of " +
+                             std::to_string(dq.size()) + " entries for " +
+                             std::to_string(contacts_.dofs()) + " dofs");
   committed_ = std::move(c);
+  committed_dq_ = Eigen::Map<const Eigen::MatrixXd>(dq.data(), static_cast<Eigen::Index>(rows),
+                                                    static_cast<Eigen::Index>(rows ? 4 : 0));
   committed_kinematics_ = k;
   revert();
 }

@@ -2,6 +2,8 @@
 // 6.7): consolidated, it carries -p I; an evaluation ends at the trial strain exactly and
 // depends only on the committed state; compressed, it stiffens within the affine bound; the
 // couple stress is B kappa; commit moves the reference; a saved point answers as the original.
+#include "cell_fixture.h"
+
 #include <cmath>
 #include <cosmic/coupling/cell_material_point.h>
 #include <gtest/gtest.h>
@@ -16,18 +18,8 @@ using coupling::CosseratKinematics;
 
 namespace {
 
-/// A cell 6 grains wide of the default specimen's kind, consolidated to its p (computed once).
 const micro::PeriodicCell& consolidated() {
-  static const micro::PeriodicCell cell = [] {
-    const micro::BiaxialParameters bp;
-    micro::PeriodicCell c = coupling::cell_of_specimen_kind(bp, 6, 11);
-    coupling::CellConsolidation control;
-    control.pressure = bp.pressure;
-    const auto steps = coupling::consolidate_cell(c, control);
-    std::cout << "consolidated " << c.size() << " grains in " << steps << " steps\n";
-    return c;
-  }();
-  return cell;
+  return cell_fixture::consolidated_cell();
 }
 
 /// The dynamic drive (the static solver's tests are test_cell_static.cc).
@@ -38,11 +30,7 @@ CellMaterialParameters parameters() {
   return p;
 }
 
-CosseratKinematics strain(double g11, double g12, double g21, double g22) {
-  CosseratKinematics k;
-  k.strain << g11, g12, g21, g22;
-  return k;
-}
+using cell_fixture::strain;
 
 } // namespace
 

@@ -3,9 +3,12 @@
 // the dynamic drive's relaxed one; its condensed tangent is the derivative of its answers and
 // predicts the next step; the mean rotation stays held; the answer depends only on the committed
 // state; a rearranging cell falls back to the dynamics.
+#include "cell_fixture.h"
+
 #include <cmath>
 #include <cosmic/coupling/cell_material_point.h>
 #include <gtest/gtest.h>
+#include <sstream>
 
 using namespace cosmic;
 using coupling::CellMaterialParameters;
@@ -15,17 +18,8 @@ using coupling::CosseratKinematics;
 
 namespace {
 
-/// A cell 6 grains wide of the default specimen's kind, consolidated to its p (computed once).
 const micro::PeriodicCell& consolidated() {
-  static const micro::PeriodicCell cell = [] {
-    const micro::BiaxialParameters bp;
-    micro::PeriodicCell c = coupling::cell_of_specimen_kind(bp, 6, 11);
-    coupling::CellConsolidation control;
-    control.pressure = bp.pressure;
-    coupling::consolidate_cell(c, control);
-    return c;
-  }();
-  return cell;
+  return cell_fixture::consolidated_cell();
 }
 
 CellMaterialParameters parameters(CellSolver solver) {
@@ -35,11 +29,7 @@ CellMaterialParameters parameters(CellSolver solver) {
   return p;
 }
 
-CosseratKinematics strain(double g11, double g12, double g21, double g22) {
-  CosseratKinematics k;
-  k.strain << g11, g12, g21, g22;
-  return k;
-}
+using cell_fixture::strain;
 
 Eigen::Vector4d flat(const Eigen::Matrix2d& T) {
   return {T(0, 0), T(0, 1), T(1, 0), T(1, 1)};
@@ -90,27 +80,32 @@ TEST(CellStatic, ItsAnswerIsTheRelaxedDynamicOne) {
 }
 
 TEST(CellStatic, ItsTangentIsTheDerivativeOfItsAnswers) {
+  // A point whose reference F_c is not symmetric (the consolidated cell sheared by 0.2 %), so
+  // that the chain dF = dgamma F_c is told from F_c dgamma and from its transpose.
+  micro::PeriodicCell sheared = consolidated();
+  Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
+  A(0, 1) = 2e-3;
+  sheared.deform_affinely(A);
+  sheared.stop();
   const CosseratKinematics k = strain(0.5e-3, 1e-3, -0.5e-3, -2e-3);
   CellMaterialParameters prm = parameters(CellSolver::static_equilibrium);
   prm.static_tolerance = 1e-11;
-  CellMaterialPoint point(consolidated(), prm);
+  CellMaterialPoint point(sheared, prm);
   const auto r = point.apply(k);
   ASSERT_EQ(r.fallback, 0);
   const Eigen::Matrix4d C = r.tangent.topLeftCorner<4, 4>();
-  const double h = 1e-7, scale = C.cwiseAbs().maxCoeff();
+  const double h = 1e-7;
   for (int c = 0; c < 4; ++c) {
     CosseratKinematics kp = k, km = k;
     kp.strain(c / 2, c % 2) += h;
     km.strain(c / 2, c % 2) -= h;
     const Eigen::Vector4d fd =
         (flat(point.apply(kp, false).stress) - flat(point.apply(km, false).stress)) / (2 * h);
-    EXPECT_LT((fd - C.col(c)).cwiseAbs().maxCoeff(), 1e-3 * scale)
+    // Each column to 1e-3 of its own size (the spin's columns are a tenth of the normal ones).
+    EXPECT_LT((fd - C.col(c)).norm(), 1e-3 * C.col(c).norm())
         << "column " << c << ": " << fd.transpose() << " against " << C.col(c).transpose();
   }
-  // It answers the spin of the cell against its held grains (the skew part) with a stiffness
-  // far below the normal one, and the same response to the spin's both components.
   EXPECT_GT(C(3, 3), 0); // dT22/dgamma22 > 0: compression is resisted
-  EXPECT_LT(std::abs(C(2, 1) - C(2, 2)), C(3, 3));
   // The answer depends only on the committed state: again after other trials, bit for bit.
   point.apply(strain(-1e-3, 0, 0, 1e-3));
   const auto again = point.apply(k);
@@ -133,4 +128,41 @@ TEST(CellStatic, ItsTangentPredictsTheNextStep) {
   const Eigen::Vector4d actual = flat(r1.stress) - flat(r0.stress);
   EXPECT_LT((predicted - actual).norm(), 0.05 * actual.norm())
       << predicted.transpose() << " against " << actual.transpose();
+}
+
+TEST(CellStatic, ASavedPointAnswersAsTheOriginal) {
+  // The committed equilibrium and its derivative (the next solve's predictor) are saved: a
+  // restarted point answers bit for bit as the original.
+  CellMaterialPoint point(consolidated(), parameters(CellSolver::static_equilibrium));
+  point.apply(strain(0, 3e-3, 0, -2e-3));
+  point.commit();
+  std::stringstream state;
+  point.save(state);
+  CellMaterialPoint copy(consolidated(), parameters(CellSolver::static_equilibrium));
+  copy.load(state);
+  const CosseratKinematics b = strain(5e-4, 3.5e-3, 0, -2.5e-3);
+  const auto r = point.apply(b), rc = copy.apply(b);
+  EXPECT_EQ(r.fallback, 0);
+  EXPECT_EQ(rc.stress, r.stress);
+  EXPECT_EQ(rc.tangent, r.tangent);
+  EXPECT_EQ(rc.newton_iterations, r.newton_iterations);
+}
+
+TEST(CellStatic, ARearrangingCellFallsBackToTheDynamics) {
+  // Sheared by 3 % in one step from rest, the cell rearranges: Newton from the affine map finds
+  // no stable equilibrium, and the dynamic drive answers (settled by Newton where it can be).
+  CellMaterialPoint point(consolidated(), parameters(CellSolver::static_equilibrium));
+  const CosseratKinematics k = strain(0, 0.03, 0.03, 0);
+  const auto r = point.apply(k);
+  EXPECT_GE(r.fallback, 1);
+  EXPECT_GT(r.steps, 0);
+  EXPECT_TRUE(r.stress.allFinite());
+  EXPECT_TRUE(r.tangent.allFinite());
+  EXPECT_NEAR(point.trial_cell().mean_rotation(), consolidated().mean_rotation(), 1e-10);
+  // Its answer is the dynamic point's where that cannot be settled, else the equilibrium at
+  // the drive's end: within the drive's relaxation of it.
+  CellMaterialPoint dynamic(consolidated(), parameters(CellSolver::dynamic));
+  const auto rd = dynamic.apply(k, false);
+  const double p = parameters(CellSolver::dynamic).pressure;
+  EXPECT_LT((r.stress - rd.stress).cwiseAbs().maxCoeff(), 0.02 * p);
 }

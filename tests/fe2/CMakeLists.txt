@@ -124,6 +124,8 @@ fe2_bad_prm(cell_width "Material model/Dem cell/Cell width"
             "subsection Material model\n set Model = dem cell\n subsection Dem cell\n  set Cell width = 2\n end\nend")
 fe2_bad_prm(cell_averaged_fraction "Material model/Dem cell/Averaged fraction"
             "subsection Material model\n set Model = dem cell\n subsection Dem cell\n  set Averaged fraction = 0\n end\nend")
+fe2_bad_prm(cell_static_tolerance "Material model/Dem cell/Static tolerance"
+            "subsection Material model\n set Model = dem cell\n subsection Dem cell\n  set Static tolerance = 0\n end\nend")
 fe2_bad_prm(unknown_entry "No entry with name <Cells>" "subsection Mesh\n set Cells = 3\nend")
 add_test(NAME app.fe2_biaxial.refuses.folder_as_parameter_file
          COMMAND ${expect} "is a folder" 1 $<TARGET_FILE:fe2_biaxial> ${work})

@@ -38,6 +38,7 @@
 #include <cosmic/micro/dof_constraints.h>
 #include <cosmic/micro/periodic_cell.h>
 #include <cosmic/micro/static_contacts.h>
+#include <cosmic/micro/static_equilibrium.h>
 #include <cosmic/micro/stress_servo.h>
 #include <cstdint>
 #include <istream>
@@ -131,8 +132,9 @@ struct CellMaterialResponse {
   int contacts = 0;          ///< at its end
   double area_change = 0;    ///< det(I + gamma) - 1 of the trial state
   int newton_iterations = 0; ///< of the static solver (both attempts)
-  /// Static solver: 0 its equilibrium from the affine predictor, 1 from the dynamic drive's end,
-  /// 2 neither (the dynamic answer).
+  /// Static solver: 0 its equilibrium from the predictor, 1 from the dynamic drive's end,
+  /// 2 neither (the dynamic answer, with the condensed tangent of its end), 3 neither and no
+  /// condensed tangent (the dynamic answer with its own `tangent`, or none).
   int fallback = 0;
 };
 
@@ -165,16 +167,29 @@ public:
 private:
   /// apply() without its clean-up on failure.
   CellMaterialResponse trial(const CosseratKinematics& k, bool tangent);
-  /// Newton to the equilibrium of `cell` at its F, the centre of grain 0 and the mean rotation
-  /// held; true if it converged to a stable state, which `cell` then holds (placed). With
-  /// `tangent`, dT/dgamma of that equilibrium into r.tangent.
-  bool equilibrate(micro::PeriodicCell& cell, CellMaterialResponse& r, bool tangent) const;
-  /// The static path of trial().
+  /// Newton to the equilibrium of `cell` at its F from the configuration `start` (that of
+  /// `cell` if empty; its F must be the cell's), the centre of grain 0 and the mean rotation
+  /// held; true if it converged to a stable state, which `cell` then holds (placed), with the
+  /// equilibria's derivative dq/dF (columns F11, F12, F21, F22) in `dq`. With `tangent`,
+  /// dT/dgamma of that equilibrium into r.tangent.
+  bool equilibrate(micro::PeriodicCell& cell, const Eigen::VectorXd& start, CellMaterialResponse& r,
+                   bool tangent, Eigen::MatrixXd& dq) const;
+  /// The static path of trial(); `dq` as equilibrate's, empty for a dynamic answer.
   Eigen::Matrix2d solve_static(micro::PeriodicCell& cell, const CosseratKinematics& k, long n,
-                               bool tangent, CellMaterialResponse& r) const;
+                               bool tangent, CellMaterialResponse& r, Eigen::MatrixXd& dq) const;
   /// Drives `cell` (the committed one, copied) to the deformation gradient `target` in n steps
   /// and relaxes it there: the answer's stress.
   Eigen::Matrix2d drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target, long n) const;
+  /// dT/dgamma into r.tangent from the factorization of `solver` at q, the configuration of
+  /// `cell` (docs/method.md section 6.7).
+  void condensed_tangent(const micro::StaticEquilibrium& solver, const Eigen::VectorXd& q,
+                         const micro::PeriodicCell& cell, CellMaterialResponse& r) const;
+  /// The condensed tangent of `cell` as it is (no equilibrium); false if its stiffness cannot be
+  /// factorized.
+  bool linearized_tangent(const micro::PeriodicCell& cell, CellMaterialResponse& r) const;
+  micro::StaticSolverParameters solver_parameters(const micro::PeriodicCell& cell) const;
+  /// Throws std::runtime_error if a drive of n steps exceeds max_steps.
+  void refuse_long_drive(long n) const;
   /// The cell's deformation gradient at the kinematics k.
   Eigen::Matrix2d cell_F(const CosseratKinematics& k) const;
   CellMaterialParameters params_;
@@ -184,6 +199,9 @@ private:
   micro::StaticContacts contacts_;    ///< static solver: the cell's grains (with F)
   micro::DofConstraints constraints_; ///< F, grain 0's centre, the mean rotation
   double held_rotation_ = 0;          ///< the mean rotation the hold keeps
+  /// Static solver: dq/dF at the committed and the trial equilibrium (empty where the answer
+  /// was the dynamic one). The predictor of the next solve: q_c + dq/dF (F - F_c).
+  Eigen::MatrixXd committed_dq_, trial_dq_;
   CosseratKinematics committed_kinematics_, trial_kinematics_;
 };
 
