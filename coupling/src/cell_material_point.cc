@@ -192,14 +192,19 @@ CellMaterialPoint::solver_parameters(const micro::PeriodicCell& cell) const {
   return sp;
 }
 
+Eigen::VectorXd CellMaterialPoint::constraint_values(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd b(7);
+  b.head<4>() = q.tail<4>(); // F
+  b(4) = q(0);               // grain 0's centre where q has it
+  b(5) = q(1);
+  b(6) = held_rotation_;
+  return b;
+}
+
 bool CellMaterialPoint::linearized_tangent(const micro::PeriodicCell& cell,
                                            CellMaterialResponse& r) const {
   Eigen::VectorXd q = contacts_.configuration(cell);
-  Eigen::VectorXd b(7);
-  b.head<4>() = q.tail<4>();
-  b(4) = q(0);
-  b(5) = q(1);
-  b(6) = held_rotation_;
+  const Eigen::VectorXd b = constraint_values(q);
   micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(),
                                   solver_parameters(cell));
   const micro::StaticSolverReport rep = solver.linearize(q, b);
@@ -214,11 +219,7 @@ bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, const Eigen::Vect
                                     Eigen::MatrixXd& dq) const {
   const int n = cell.size();
   Eigen::VectorXd q = start.size() > 0 ? start : contacts_.configuration(cell);
-  Eigen::VectorXd b(7);
-  b.head<4>() = q.tail<4>();
-  b(4) = q(0);
-  b(5) = q(1);
-  b(6) = held_rotation_;
+  const Eigen::VectorXd b = constraint_values(q);
   micro::StaticEquilibrium solver(contacts_, constraints_, cell.mean_diameter(),
                                   solver_parameters(cell));
   const micro::StaticSolverReport rep = solver.solve(q, b);

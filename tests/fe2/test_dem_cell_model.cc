@@ -24,10 +24,12 @@ micro::BiaxialParameters specimen() {
   return bp;
 }
 
-fe2::DemCellModel model(int threads, long max_steps = 2000000) {
+fe2::DemCellModel model(int threads, long max_steps = 2000000,
+                        coupling::CellSolver solver = coupling::CellSolver::static_equilibrium) {
   fe2::DemCellModel m;
   coupling::CellMaterialParameters c;
   c.max_steps = max_steps;
+  c.solver = solver;
   m.set_parameters(5, 3, c, threads);
   m.set_source(source(), micro::Vec2(0, 0), specimen());
   return m;
@@ -105,8 +107,9 @@ TEST(DemCellModel, AtZeroStrainThePointsCarryTheConfinement) {
 }
 
 TEST(DemCellModel, ADriveTooLongIsAConstitutiveFailureThatLeavesNoTrace) {
+  // The dynamic drive (the static solver drives only where its Newton fails).
   const auto x = positions();
-  fe2::DemCellModel m = model(1, 500);
+  fe2::DemCellModel m = model(1, 500, coupling::CellSolver::dynamic);
   m.initialize(x);
   macro::ConstitutiveOutputs out;
   out.resize(x.size());

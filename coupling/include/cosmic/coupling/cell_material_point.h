@@ -188,6 +188,9 @@ private:
   /// factorized.
   bool linearized_tangent(const micro::PeriodicCell& cell, CellMaterialResponse& r) const;
   micro::StaticSolverParameters solver_parameters(const micro::PeriodicCell& cell) const;
+  /// The right-hand sides of constraints_ for a configuration q: its F, its grain 0's centre,
+  /// the held mean rotation.
+  Eigen::VectorXd constraint_values(const Eigen::VectorXd& q) const;
   /// Throws std::runtime_error if a drive of n steps exceeds max_steps.
   void refuse_long_drive(long n) const;
   /// The cell's deformation gradient at the kinematics k.
