@@ -186,7 +186,7 @@ CellMaterialPoint::solver_parameters(const micro::PeriodicCell& cell) const {
   sp.max_iterations = params_.static_iterations;
   sp.max_overlap_ratio = cell.parameters().max_overlap_ratio;
   // The hold's mean rotation couples every rotation densely, the contacts sparsely. An
-  // evaluation of 80 grains took 3.3 ms with the dense factorization and 5.6 ms with the
+  // evaluation of 80 grains took 3.2 ms with the dense factorization and 5.6 ms with the
   // sparse one (bench_cell, docs/performance.md): dense up to 130 grains.
   sp.dense_limit = 400;
   return sp;
