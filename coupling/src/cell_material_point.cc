@@ -144,13 +144,18 @@ CellMaterialPoint::CellMaterialPoint(micro::PeriodicCell consolidated,
   }
 }
 
+void CellMaterialPoint::sensitivities(const micro::StaticEquilibrium& solver, Eigen::MatrixXd& dq,
+                                      Eigen::MatrixXd& dR) {
+  Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4);
+  db.topRows<4>().setIdentity(); // the four entries of F
+  solver.sensitivities(db, dq, dR);
+}
+
 void CellMaterialPoint::condensed_tangent(const micro::StaticEquilibrium& solver,
-                                          const Eigen::VectorXd& q, const micro::PeriodicCell& cell,
+                                          const Eigen::MatrixXd& dR, const Eigen::VectorXd& q,
+                                          const micro::PeriodicCell& cell,
                                           CellMaterialResponse& r) const {
   const int n = cell.size();
-  Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4), dq, dR;
-  db.topRows<4>().setIdentity();
-  solver.sensitivities(db, dq, dR);
   // The condensed tangent (docs/method.md section 6.7): at an equilibrium
   // T = -r_F F^T / |det h|, and r_F's derivative along the equilibria is -dR/dF.
   const auto square = [](const auto& v) {
@@ -210,7 +215,9 @@ bool CellMaterialPoint::linearized_tangent(const micro::PeriodicCell& cell,
   const micro::StaticSolverReport rep = solver.linearize(q, b);
   if (!(rep.min_pivot_ratio != 0 || rep.stable))
     return false;
-  condensed_tangent(solver, q, cell, r);
+  Eigen::MatrixXd dq, dR;
+  sensitivities(solver, dq, dR);
+  condensed_tangent(solver, dR, q, cell, r);
   return r.tangent.topLeftCorner<4, 4>().allFinite();
 }
 
@@ -238,10 +245,9 @@ bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, const Eigen::Vect
   } catch (const std::exception&) {
     return false; // (a blow-up or a cell too thin: the dynamics decide)
   }
-  // The equilibria's derivative, dq/dF (the next solve's predictor) and dR/dF.
-  Eigen::MatrixXd db = Eigen::MatrixXd::Zero(7, 4), dR;
-  db.topRows<4>().setIdentity();
-  solver.sensitivities(db, dq, dR);
+  // The equilibria's derivative, dq/dF (the next solve's predictor) and dR/dF (the tangent's).
+  Eigen::MatrixXd dR;
+  sensitivities(solver, dq, dR);
   // place() wraps a centre x into the cell as x - F h0 w (w integer, as it computes it): the
   // derivative of the wrapped centre is dx/dF_ab - e_a (h0 w)_b.
   const Eigen::Matrix2d h = placed.periods(), h_inv = h.inverse();
@@ -256,9 +262,8 @@ bool CellMaterialPoint::equilibrate(micro::PeriodicCell& cell, const Eigen::Vect
         dq(3 * g + a, 2 * a + b) -= shift(b);
   }
   cell = std::move(placed);
-  if (!tangent)
-    return true;
-  condensed_tangent(solver, q, cell, r);
+  if (tangent)
+    condensed_tangent(solver, dR, q, cell, r);
   return true;
 }
 

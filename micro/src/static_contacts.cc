@@ -14,16 +14,18 @@ StaticContacts::StaticContacts(const Sample& s) : law_(s.parameters().contact.no
   if (s.parameters().contact.tangential.enabled)
     throw std::invalid_argument(
         "StaticContacts: the tangential contact law has a history; only the normal law is static");
-  for (int g = 0; g < s.size(); ++g) {
-    const PolygonView b = s.body_polygon(g);
-    body_.insert(body_.end(), b.v, b.v + b.n);
-    body_normal_.resize(body_.size());
-    edge_normals(b, body_normal_.data() + offset_.back());
-    offset_.push_back(static_cast<int>(body_.size()));
-    radius_.push_back(s.radius(g));
-    bounding_.push_back(s.bounding_radius(g));
-    area_.push_back(s.area(g));
-  }
+  for (int g = 0; g < s.size(); ++g)
+    add_grain(s.body_polygon(g), s.radius(g), s.bounding_radius(g), s.area(g));
+}
+
+void StaticContacts::add_grain(PolygonView body, double radius, double bounding, double area) {
+  body_.insert(body_.end(), body.v, body.v + body.n);
+  body_normal_.resize(body_.size());
+  edge_normals(body, body_normal_.data() + offset_.back());
+  offset_.push_back(static_cast<int>(body_.size()));
+  radius_.push_back(radius);
+  bounding_.push_back(bounding);
+  area_.push_back(area);
   world_.resize(body_.size());
   world_normal_.resize(body_.size());
   order_.resize(radius_.size());
@@ -48,17 +50,9 @@ StaticContacts::StaticContacts(const PeriodicCell& cell)
         "StaticContacts: the tangential contact law has a history; only the normal law is static");
   for (int g = 0; g < cell.size(); ++g) {
     const std::vector<Vec2>& b = cell.body(g);
-    body_.insert(body_.end(), b.begin(), b.end());
-    body_normal_.resize(body_.size());
-    edge_normals({b.data(), static_cast<int>(b.size())}, body_normal_.data() + offset_.back());
-    offset_.push_back(static_cast<int>(body_.size()));
-    radius_.push_back(cell.radius(g));
-    bounding_.push_back(cell.bounding_radius(g));
-    area_.push_back(M_PI * cell.radius(g) * cell.radius(g));
+    add_grain({b.data(), static_cast<int>(b.size())}, cell.radius(g), cell.bounding_radius(g),
+              M_PI * cell.radius(g) * cell.radius(g)); // the equal-area radius's area
   }
-  world_.resize(body_.size());
-  world_normal_.resize(body_.size());
-  order_.resize(radius_.size());
 }
 
 Eigen::VectorXd StaticContacts::configuration(const PeriodicCell& cell) const {

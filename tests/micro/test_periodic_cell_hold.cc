@@ -2,6 +2,8 @@
 // its affine tangent is the derivative of its stress under affine maps; the rotation hold keeps
 // the grains' mean rotation, and a spin of the cell against it is resisted no more than the
 // affine bound says; a saved state steps on as the original does, bit for bit.
+#include "periodic_fixture.h"
+
 #include <cmath>
 #include <cosmic/micro/packing.h>
 #include <cosmic/micro/periodic_cell.h>
@@ -13,26 +15,7 @@ using namespace cosmic::micro;
 
 namespace {
 
-PeriodicCell compressed_cell(double strain, int settle_steps) {
-  PeriodicPackingParameters p;
-  p.columns = 8;
-  p.rows = 8;
-  p.spacing = 1e-3;
-  p.disorder = 0.6;
-  p.seed = 5;
-  PeriodicCellParameters c;
-  c.contact.normal.stiffness = 1e8;
-  c.contact.normal.damping_ratio = 0.3;
-  PeriodicCell cell(periodic_voronoi_packing(p), c);
-  const int steps = 1000;
-  cell.set_velocity_gradient(-strain / (steps * cell.time_step()) * Eigen::Matrix2d::Identity());
-  for (int s = 0; s < steps; ++s)
-    cell.step();
-  cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
-  for (int s = 0; s < settle_steps; ++s)
-    cell.step();
-  return cell;
-}
+using periodic_fixture::compressed_cell;
 
 /// The unit strain E_kl in the layout of affine_tangent (column 2 k + l).
 Eigen::Matrix2d unit(int column) {

@@ -4,6 +4,8 @@
 // (the internal formula against the boundary one), every contact acts and reacts, the held mean
 // rotation's torque is the stress's skew part; the condensed tangent is the derivative of the
 // equilibria.
+#include "periodic_fixture.h"
+
 #include <cmath>
 #include <cosmic/micro/dof_constraints.h>
 #include <cosmic/micro/packing.h>
@@ -19,23 +21,7 @@ namespace {
 
 /// An 8 x 8 cell compressed by 0.4 % and settled, sheared affinely by `shear` (a deviator).
 PeriodicCell loaded_cell(double shear) {
-  PeriodicPackingParameters p;
-  p.columns = 8;
-  p.rows = 8;
-  p.spacing = 1e-3;
-  p.disorder = 0.6;
-  p.seed = 7;
-  PeriodicCellParameters c;
-  c.contact.normal.stiffness = 1e8;
-  c.contact.normal.damping_ratio = 0.3;
-  PeriodicCell cell(periodic_voronoi_packing(p), c);
-  const int steps = 1000;
-  cell.set_velocity_gradient(-0.004 / (steps * cell.time_step()) * Eigen::Matrix2d::Identity());
-  for (int s = 0; s < steps; ++s)
-    cell.step();
-  cell.set_velocity_gradient(Eigen::Matrix2d::Zero());
-  for (int s = 0; s < 3000; ++s)
-    cell.step();
+  PeriodicCell cell = periodic_fixture::compressed_cell(0.004, 3000, 7);
   Eigen::Matrix2d A = Eigen::Matrix2d::Identity();
   A(0, 1) = shear;
   cell.deform_affinely(A);

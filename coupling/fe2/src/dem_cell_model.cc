@@ -202,6 +202,12 @@ void DemCellModel::initialize(const std::vector<macro::Point<2>>& positions) {
   cells_.clear();
   for (auto& c : made)
     cells_.push_back(std::move(*c));
+  // One material point per distinct cell (its constructor settles the static equilibrium
+  // once), copied to the points that take it.
+  std::vector<coupling::CellMaterialPoint> prototypes;
+  prototypes.reserve(cells_.size());
+  for (const micro::PeriodicCell& c : cells_)
+    prototypes.emplace_back(c, cell_);
   // Each point's cell: a hash of the nearest grain of the specimen (among all grains, as
   // `dem rev` with `Basis grains = nearest` picks its basis grain).
   const std::size_t n = positions.size();
@@ -215,7 +221,7 @@ void DemCellModel::initialize(const std::vector<macro::Point<2>>& positions) {
   for (std::size_t q = 0; q < n; ++q) {
     cell_of_[q] = static_cast<int>(micro::fnv1a64("grain " + std::to_string(nearest[q])) %
                                    static_cast<std::uint64_t>(distinct_));
-    points_.emplace_back(cells_[cell_of_[q]], cell_);
+    points_.push_back(prototypes[cell_of_[q]]);
   }
   responses_.assign(n, coupling::CellMaterialResponse{});
   has_tangent_.assign(n, 0);

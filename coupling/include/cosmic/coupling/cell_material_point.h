@@ -180,10 +180,14 @@ private:
   /// Drives `cell` (the committed one, copied) to the deformation gradient `target` in n steps
   /// and relaxes it there: the answer's stress.
   Eigen::Matrix2d drive(micro::PeriodicCell& cell, const Eigen::Matrix2d& target, long n) const;
-  /// dT/dgamma into r.tangent from the factorization of `solver` at q, the configuration of
-  /// `cell` (docs/method.md section 6.7).
-  void condensed_tangent(const micro::StaticEquilibrium& solver, const Eigen::VectorXd& q,
-                         const micro::PeriodicCell& cell, CellMaterialResponse& r) const;
+  /// dq/dF and dR/dF (columns F11, F12, F21, F22) from the factorization of `solver`.
+  static void sensitivities(const micro::StaticEquilibrium& solver, Eigen::MatrixXd& dq,
+                            Eigen::MatrixXd& dR);
+  /// dT/dgamma into r.tangent from dR/dF of `solver` at q, the configuration of `cell`
+  /// (docs/method.md section 6.7).
+  void condensed_tangent(const micro::StaticEquilibrium& solver, const Eigen::MatrixXd& dR,
+                         const Eigen::VectorXd& q, const micro::PeriodicCell& cell,
+                         CellMaterialResponse& r) const;
   /// The condensed tangent of `cell` as it is (no equilibrium); false if its stiffness cannot be
   /// factorized.
   bool linearized_tangent(const micro::PeriodicCell& cell, CellMaterialResponse& r) const;

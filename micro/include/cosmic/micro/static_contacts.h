@@ -101,6 +101,8 @@ public:
   }
 
 private:
+  /// Appends a grain: its body-frame vertices, equal-area and bounding radii, area.
+  void add_grain(PolygonView body, double radius, double bounding, double area);
   void evaluate_pair(const Eigen::VectorXd& q, int i, int j, const Vec2& image,
                      const Eigen::Matrix2d& F, bool jacobian, StaticContactState& out,
                      double& sum_force) const;
